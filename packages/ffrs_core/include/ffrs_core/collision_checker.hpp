@@ -1,0 +1,64 @@
+/**
+ * @file collision_checker.hpp
+ * @brief Footprint collision checking against a GridMap.
+ *
+ * Three-stage test per pose: (1) the circumscribed circle of the (inflated) rectangle is clear
+ * by a lower bound on the obstacle distance taken from the DistanceField -> free; (2) the cell
+ * under the footprint centre is blocked -> collision; (3) otherwise an exact separating-axis test
+ * of the oriented rectangle against every blocked cell square in its bounding box. Touching
+ * counts as collision, leaving the map counts as collision. Thread-safe (const only).
+ */
+#pragma once
+
+#include <memory>
+
+#include "ffrs_core/distance_field.hpp"
+#include "ffrs_core/grid_map.hpp"
+#include "ffrs_core/robot.hpp"
+#include "ffrs_core/types.hpp"
+
+namespace ffrs {
+
+/// @brief A map with its distance field, shared read-only by planners and threads.
+struct MapContext {
+  /// Builds the distance field for `map`.
+  explicit MapContext(GridMap map);
+  GridMap grid;
+  DistanceField distance;
+};
+
+/// @brief Exact footprint-vs-grid test with a distance-field fast path.
+class CollisionChecker {
+ public:
+  /// @param margin  inflation of the footprint on every side [m] (>= 0)
+  CollisionChecker(std::shared_ptr<const MapContext> map, const Footprint& footprint,
+                   double margin);
+
+  /// True when the inflated footprint at `pose` overlaps no blocked cell and stays in the map.
+  bool pose_free(const Pose2D& pose) const;
+  bool pose_free(double x, double y, double yaw) const;
+
+  /// Poses every `step` [m] (and both ends) along the straight segment a->b, each with the
+  /// segment's heading; true when all are free. This is the bench README's collision metric.
+  bool segment_free(Point2 a, Point2 b, double step) const;
+
+  /// Distance [m] from the point to the nearest blocked cell centre and that centre.
+  double obstacle_distance(double x, double y, Point2* nearest) const;
+
+  const MapContext& map() const { return *map_; }
+  double margin() const { return margin_; }
+  const Footprint& footprint() const { return footprint_; }
+
+ private:
+  bool exact_free(double cx, double cy, double c, double s) const;
+
+  std::shared_ptr<const MapContext> map_;
+  Footprint footprint_;
+  double margin_;
+  double half_len_;    // [m] inflated half length
+  double half_wid_;    // [m] inflated half width
+  double center_off_;  // [m] rectangle centre ahead of the rear axle
+  double circ_r_;      // [m] circumscribed radius of the inflated rectangle
+};
+
+}  // namespace ffrs

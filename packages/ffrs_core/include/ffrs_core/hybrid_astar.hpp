@@ -1,0 +1,85 @@
+/**
+ * @file hybrid_astar.hpp
+ * @brief Forward-only hybrid-state A* (Dolgov, Thrun, Montemerlo, Diebel, 2010).
+ *
+ * Continuous (x, y, yaw) states are binned by cell and heading; a bin keeps its cheapest state.
+ * Motion primitives are arcs of fixed length whose curvatures are fractions of the search
+ * curvature, so they follow from the configured turning radius. The heuristic is
+ * max(obstacle-aware 2-D grid distance, obstacle-free Dubins distance). Each popped state tries
+ * an analytic Dubins expansion to the exact goal pose (how often depends on its distance to the
+ * goal); a shot that is collision-free ends the search.
+ */
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ffrs_core/collision_checker.hpp"
+#include "ffrs_core/dubins.hpp"
+#include "ffrs_core/obstacle_heuristic.hpp"
+
+namespace ffrs {
+
+/// @brief Parameters of the search, with defaults for 1 m grids and 3 x 2 m robots.
+struct SearchParams {
+  double xy_resolution = 1.0;     ///< [m] edge of a state bin (>= the map resolution is typical)
+  int heading_bins = 72;          ///< number of heading bins over 2 pi
+  double step = 1.6;              ///< [m] arc length of a motion primitive
+  int curvature_steps = 2;        ///< curvature levels per side: kappa * k / n, k = 1..n
+  double curve_penalty = 0.05;    ///< extra cost per metre driven at full curvature, fraction
+  double switch_penalty = 0.5;    ///< [m] cost of a full change of curvature between primitives
+  double heuristic_weight = 1.2;  ///< >= 1: offsets the steering penalties, speeds the search
+  double analytic_every = 20.0;   ///< [m] a Dubins shot every ceil(h / analytic_every) pops
+  int max_expansions = 500000;    ///< expansion budget
+  double time_budget = 1.5;       ///< [s] wall-clock budget of one search
+  /// Expansions after which the planner checks whether the goal is enclosed (0 = never).
+  int enclosure_check_after = 2000;
+  int enclosure_budget = 3000;    ///< bins the backward enclosure check may visit
+};
+
+/// @brief Outcome of one search.
+enum class SearchStatus { kOk, kNoPath, kTimeout, kExpansionLimit };
+
+/// @brief Result: the geometric path as constant-curvature segments from the start pose.
+struct SearchResult {
+  SearchStatus status = SearchStatus::kNoPath;
+  std::string reason;
+  std::vector<ArcSegment> segments;  ///< from the start pose to the goal pose
+  double length = 0.0;               ///< [m]
+  std::size_t expansions = 0;
+  std::size_t heuristic_cells = 0;  ///< cells settled by the 2-D heuristic
+  int dubins_shots = 0;
+};
+
+/// @brief Reusable search object; keeps its buffers between queries (not thread-safe, use one
+/// per thread).
+class HybridAStar {
+ public:
+  /// @param checker  footprint checker used for primitives and shots (margin included)
+  /// @param kappa    search curvature [1/m], typically a little below the robot's maximum
+  /// @param check_step  spacing [m] of collision checks along primitives and shots
+  HybridAStar(std::shared_ptr<const MapContext> map, std::shared_ptr<const CollisionChecker> checker,
+              const SearchParams& params, double kappa, double check_step, double heuristic_clearance);
+  ~HybridAStar();
+  HybridAStar(const HybridAStar&) = delete;
+  HybridAStar& operator=(const HybridAStar&) = delete;
+
+  /// Searches from `start` to the exact `goal`; both must already be collision-free.
+  SearchResult search(const Pose2D& start, const Pose2D& goal,
+                      std::chrono::steady_clock::time_point deadline);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// @brief Samples a segment chain at `n + 1` equally spaced arc-length stations (exact).
+Path sample_segments(const Pose2D& start, const std::vector<ArcSegment>& segments, int n);
+
+/// @brief Total length [m] of a segment chain.
+double total_length(const std::vector<ArcSegment>& segments);
+
+}  // namespace ffrs

@@ -1,0 +1,65 @@
+/**
+ * @file obstacle_heuristic.hpp
+ * @brief Obstacle-aware 2-D cost-to-goal for hybrid A* (Dolgov et al., 2010, "non-holonomic
+ *        without obstacles / holonomic with obstacles" heuristic), computed lazily.
+ *
+ * A reverse resumable A* (Silver, 2005) runs from the goal cell towards the start cell on the
+ * 8-connected grid of cells whose clearance is at least `clearance`; a query for a cell that is
+ * not settled yet resumes the search until it is. Work is proportional to the region the hybrid
+ * search touches, not to the map's area. Storage is allocated once per map and invalidated per
+ * goal with a generation stamp, never cleared.
+ */
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "ffrs_core/collision_checker.hpp"
+
+namespace ffrs {
+
+/// @brief Lazily evaluated shortest 8-connected grid distance [m] to the goal cell.
+class ObstacleHeuristic {
+ public:
+  static constexpr double kUnreachable = std::numeric_limits<double>::infinity();
+
+  /// @param clearance  minimum distance-field value [m] of a traversable cell
+  ObstacleHeuristic(std::shared_ptr<const MapContext> map, double clearance);
+
+  /// Starts a new goal. Cheap: O(1) plus the search it will do on demand.
+  void reset(Point2 goal, Point2 start);
+
+  /// Grid distance [m] from the cell containing (x, y) to the goal cell; kUnreachable when the
+  /// goal cannot be reached on the grid. Cells below the clearance take the best traversable
+  /// neighbour within two cells plus the step to it.
+  double cost(double x, double y);
+
+  /// Number of cells settled since reset() (work measure).
+  std::size_t settled() const { return settled_; }
+
+ private:
+  double settle(int idx);  // resumes the search until idx is closed
+  bool traversable(int idx) const { return pass_[idx] != 0; }
+
+  std::shared_ptr<const MapContext> map_;
+  int w_ = 0, h_ = 0;
+  double res_ = 1.0;
+  std::vector<std::uint8_t> pass_;
+  std::vector<float> g_;
+  std::vector<std::uint32_t> stamp_;  // == gen_: g_ valid; == gen_ + 1 would be wrong -> use flag
+  std::vector<std::uint8_t> closed_;
+  std::uint32_t gen_ = 0;
+  struct Item {
+    float f;
+    std::int32_t idx;
+    bool operator<(const Item& o) const { return f > o.f; }
+  };
+  std::vector<Item> open_;
+  int start_i_ = 0, start_j_ = 0;
+  std::size_t settled_ = 0;
+  bool goal_valid_ = false;
+};
+
+}  // namespace ffrs

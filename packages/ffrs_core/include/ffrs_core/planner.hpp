@@ -1,0 +1,118 @@
+/**
+ * @file planner.hpp
+ * @brief The ffrs planning entry point: hybrid A* search, CG smoothing (reference paper, eq. 1-13)
+ *        and validation of every returned path. No exceptions escape for bad input; every
+ *        failure is a PlanStatus with a reason.
+ */
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "ffrs_core/collision_checker.hpp"
+#include "ffrs_core/hybrid_astar.hpp"
+#include "ffrs_core/robot.hpp"
+#include "ffrs_core/smoother.hpp"
+#include "ffrs_core/validation.hpp"
+
+namespace ffrs {
+
+/// @brief Outcome of a planning request.
+enum class PlanStatus {
+  kOk,
+  kInvalidInput,      ///< non-finite pose, bad parameters
+  kStartOutsideMap,
+  kGoalOutsideMap,
+  kStartInCollision,
+  kGoalInCollision,
+  kNoPath,            ///< search exhausted or the goal is provably unreachable
+  kTimeout,           ///< time or expansion budget exhausted
+  kInvalidPath,       ///< no candidate path passed validation (never returned as ok)
+};
+const char* to_string(PlanStatus s);
+
+/// @brief Which path was returned after validation.
+enum class PathSource { kNone, kSmoothed, kEarlierIterate, kUnsmoothed };
+const char* to_string(PathSource s);
+
+/// @brief Every parameter of the planner, with defaults for the FFRS robots.
+struct PlannerParams {
+  RobotModel robot{};
+  SearchParams search{};
+  SmootherParams smoother{};  ///< kappa_max / kappa_limit are derived from the robot
+  bool smooth = true;
+  double kappa_margin = 0.05;         ///< search curvature = (1 - margin) * kappa_max
+  double smoother_kappa_margin = 0.02;  ///< smoother curvature term at (1 - m) * kappa_max
+  double path_spacing = 0.5;          ///< [m] nominal spacing of output points (<= 1)
+  double lead_length = 0.5;           ///< [m] straight lead-in and lead-out where they fit
+  double collision_margin = 0.15;     ///< [m] footprint inflation during the search
+  double validation_margin = 0.02;    ///< [m] footprint inflation during validation
+  double max_heading_error = 0.1;     ///< [rad] end segments vs start/goal yaw
+  /// When the search finds no path with `collision_margin`, retry once with a tight
+  /// configuration: margin `tight_margin`, primitives of `tight_step`, one more curvature level,
+  /// search curvature (1 - tight_kappa_margin) * kappa_max and no lead segments.
+  bool tight_retry = true;
+  double tight_kappa_margin = 0.01;
+  double tight_margin = 0.07;  ///< [m]
+  double tight_step = 1.0;     ///< [m]
+  /// Return a fallback (earlier iterate, unsmoothed path) when the smoothed path fails
+  /// validation. Off only to reproduce the paper's "original" numbers: the smoothed path is then
+  /// returned as is with status kInvalidPath.
+  bool fallback = true;
+};
+
+/// @brief Checks the parameters; names the first bad one in `error`.
+bool validate(const PlannerParams& params, std::string* error);
+
+/// @brief Result of one request.
+struct PlanResult {
+  PlanStatus status = PlanStatus::kInvalidInput;
+  std::string reason;       ///< why, for anything but kOk (and notes for kOk)
+  Path path;                ///< validated path (ok), or the invalid candidate (kInvalidPath)
+  Path raw_path;            ///< the sampled search path before smoothing
+  PathSource source = PathSource::kNone;
+  ValidationReport validation;
+  SmootherStop smoother_stop = SmootherStop::kIterations;
+  int smoother_iterations = 0;
+  std::size_t expansions = 0;
+  double search_ms = 0.0;
+  double smooth_ms = 0.0;
+  double total_ms = 0.0;
+  double length = 0.0;  ///< [m]
+};
+
+/// @brief Plans on one map. Reuses its buffers: one instance per thread; the MapContext may be
+/// shared.
+class Planner {
+ public:
+  Planner(std::shared_ptr<const MapContext> map, const PlannerParams& params);
+  ~Planner();
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  /// Plans from `start` to `goal` (rear-axle poses, map frame).
+  PlanResult plan(const Pose2D& start, const Pose2D& goal);
+
+  const PlannerParams& params() const { return params_; }
+  /// The validation checker (exact footprint plus the validation margin).
+  const CollisionChecker& validation_checker() const { return *validation_checker_; }
+
+ private:
+  PlanResult plan_impl(const Pose2D& start, const Pose2D& goal);
+  SearchResult run_search(bool tight, const Pose2D& start, const Pose2D& goal,
+                          std::chrono::steady_clock::time_point deadline,
+                          std::vector<ArcSegment>* segments);
+
+  std::shared_ptr<const MapContext> map_;
+  PlannerParams params_;
+  std::string params_error_;
+  std::shared_ptr<const CollisionChecker> search_checker_;
+  std::shared_ptr<const CollisionChecker> validation_checker_;
+  std::unique_ptr<HybridAStar> search_;
+  std::shared_ptr<const CollisionChecker> tight_checker_;
+  std::unique_ptr<HybridAStar> tight_search_;
+  std::unique_ptr<Smoother> smoother_;
+};
+
+}  // namespace ffrs

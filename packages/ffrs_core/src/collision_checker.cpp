@@ -1,0 +1,101 @@
+#include "ffrs_core/collision_checker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace ffrs {
+
+MapContext::MapContext(GridMap map) : grid(std::move(map)), distance(grid) {}
+
+CollisionChecker::CollisionChecker(std::shared_ptr<const MapContext> map,
+                                   const Footprint& footprint, double margin)
+    : map_(std::move(map)), footprint_(footprint), margin_(std::max(0.0, margin)) {
+  half_len_ = 0.5 * footprint_.length + margin_;
+  half_wid_ = 0.5 * footprint_.width + margin_;
+  center_off_ = footprint_.center_offset();
+  circ_r_ = std::hypot(half_len_, half_wid_);
+}
+
+bool CollisionChecker::pose_free(const Pose2D& pose) const {
+  return pose_free(pose.x, pose.y, pose.yaw);
+}
+
+bool CollisionChecker::pose_free(double x, double y, double yaw) const {
+  const GridMap& g = map_->grid;
+  const double c = std::cos(yaw);
+  const double s = std::sin(yaw);
+  const double cx = x + center_off_ * c;
+  const double cy = y + center_off_ * s;
+  const double res = g.resolution();
+  const int ci = g.cell_x(cx);
+  const int cj = g.cell_y(cy);
+  if (!g.in_bounds(ci, cj) || g.blocked(ci, cj)) return false;
+  // Lower bound of the distance from (cx, cy) to any blocked cell square: distance field at the
+  // cell centre, minus the offset of the point from that centre, minus the half diagonal of a
+  // blocked square. The virtual border ring makes this cover leaving the map too.
+  const Point2 cc = g.cell_center(ci, cj);
+  const double lb = map_->distance.distance(ci, cj) - std::hypot(cx - cc.x, cy - cc.y) -
+                    0.70710678118654752 * res;
+  if (lb > circ_r_) return true;
+  return exact_free(cx, cy, c, s);
+}
+
+bool CollisionChecker::exact_free(double cx, double cy, double c, double s) const {
+  const GridMap& g = map_->grid;
+  const double res = g.resolution();
+  const double h = 0.5 * res;
+  const double ac = std::abs(c), as = std::abs(s);
+  const double ex = half_len_ * ac + half_wid_ * as;  // bounding-box half extents
+  const double ey = half_len_ * as + half_wid_ * ac;
+  const Point2 o = g.origin();
+  // Leaving the map rectangle is a collision.
+  if (cx - ex < o.x || cy - ey < o.y || cx + ex > o.x + g.size_x() || cy + ey > o.y + g.size_y())
+    return false;
+  const int i0 = std::max(0, g.cell_x(cx - ex));
+  const int i1 = std::min(g.width() - 1, g.cell_x(cx + ex));
+  const int j0 = std::max(0, g.cell_y(cy - ey));
+  const int j1 = std::min(g.height() - 1, g.cell_y(cy + ey));
+  // Separating axes: x, y (cell), u = (c, s), v = (-s, c) (rectangle).
+  const double box_u = h * (ac + as);  // projection radius of a cell square on u and on v
+  for (int j = j0; j <= j1; ++j) {
+    const double qy = o.y + (j + 0.5) * res;
+    const double dy = cy - qy;
+    if (std::abs(dy) > h + ey) continue;
+    const std::uint8_t* row = g.cells().data() + g.index(0, j);
+    for (int i = i0; i <= i1; ++i) {
+      if (!row[i]) continue;
+      const double qx = o.x + (i + 0.5) * res;
+      const double dx = cx - qx;
+      if (std::abs(dx) > h + ex) continue;
+      if (std::abs(dx * c + dy * s) > half_len_ + box_u) continue;
+      if (std::abs(-dx * s + dy * c) > half_wid_ + box_u) continue;
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CollisionChecker::segment_free(Point2 a, Point2 b, double step) const {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double len = std::hypot(dx, dy);
+  if (len <= 0.0) return pose_free(a.x, a.y, 0.0) && pose_free(a.x, a.y, kPi / 2);
+  const double yaw = std::atan2(dy, dx);
+  const int n = std::max(1, static_cast<int>(std::ceil(len / std::max(step, 1e-3))));
+  for (int k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    if (!pose_free(a.x + t * dx, a.y + t * dy, yaw)) return false;
+  }
+  return true;
+}
+
+double CollisionChecker::obstacle_distance(double x, double y, Point2* nearest) const {
+  const GridMap& g = map_->grid;
+  int i = std::clamp(g.cell_x(x), 0, g.width() - 1);
+  int j = std::clamp(g.cell_y(y), 0, g.height() - 1);
+  const Point2 o = map_->distance.nearest_obstacle(i, j);
+  if (nearest) *nearest = o;
+  return std::hypot(x - o.x, y - o.y);
+}
+
+}  // namespace ffrs

@@ -1,0 +1,165 @@
+#include "ffrs_core/dubins.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ffrs {
+
+Pose2D propagate(const Pose2D& p, double kappa, double s) {
+  if (std::abs(kappa * s) < 1e-9) {
+    return {p.x + s * std::cos(p.yaw), p.y + s * std::sin(p.yaw), p.yaw};
+  }
+  const double th = p.yaw + kappa * s;
+  return {p.x + (std::sin(th) - std::sin(p.yaw)) / kappa,
+          p.y - (std::cos(th) - std::cos(p.yaw)) / kappa, normalize_angle(th)};
+}
+
+std::array<ArcSegment, 3> DubinsPath::segments() const {
+  // Curvature sign per letter: L = +1, S = 0, R = -1.
+  static constexpr int kSigns[6][3] = {{1, 0, 1},  {-1, 0, -1}, {1, 0, -1},
+                                       {-1, 0, 1}, {-1, 1, -1}, {1, -1, 1}};
+  const int* sg = kSigns[static_cast<int>(word)];
+  std::array<ArcSegment, 3> out{};
+  for (int k = 0; k < 3; ++k) out[k] = {sg[k] / radius, lengths[k]};
+  return out;
+}
+
+namespace {
+
+// Normalised Dubins problem: start at the origin heading alpha, goal at (d, 0) heading beta,
+// unit turning radius. Each function returns false when the word is infeasible.
+struct Norm {
+  double d, sa, ca, sb, cb, cab;
+};
+
+bool lsl(const Norm& n, double alpha, double beta, double* t, double* p, double* q) {
+  double p2 = 2 + n.d * n.d - 2 * n.cab + 2 * n.d * (n.sa - n.sb);
+  if (p2 < -1e-10) return false;
+  if (p2 < 0) p2 = 0;
+  *p = std::sqrt(p2);
+  if (*p < 1e-6) {  // the two circles coincide: one left arc
+    *t = mod2pi(beta - alpha);
+    *q = 0.0;
+    return true;
+  }
+  const double tmp = std::atan2(n.cb - n.ca, n.d + n.sa - n.sb);
+  *t = mod2pi(-alpha + tmp);
+  *q = mod2pi(beta - tmp);
+  return true;
+}
+bool rsr(const Norm& n, double alpha, double beta, double* t, double* p, double* q) {
+  double p2 = 2 + n.d * n.d - 2 * n.cab + 2 * n.d * (n.sb - n.sa);
+  if (p2 < -1e-10) return false;
+  if (p2 < 0) p2 = 0;
+  *p = std::sqrt(p2);
+  if (*p < 1e-6) {  // the two circles coincide: one right arc
+    *t = mod2pi(alpha - beta);
+    *q = 0.0;
+    return true;
+  }
+  const double tmp = std::atan2(n.ca - n.cb, n.d - n.sa + n.sb);
+  *t = mod2pi(alpha - tmp);
+  *q = mod2pi(-beta + tmp);
+  return true;
+}
+bool lsr(const Norm& n, double alpha, double beta, double* t, double* p, double* q) {
+  double p2 = -2 + n.d * n.d + 2 * n.cab + 2 * n.d * (n.sa + n.sb);
+  if (p2 < -1e-10) return false;
+  if (p2 < 0) p2 = 0;
+  *p = std::sqrt(p2);
+  const double tmp = std::atan2(-n.ca - n.cb, n.d + n.sa + n.sb) - std::atan2(-2.0, *p);
+  *t = mod2pi(-alpha + tmp);
+  *q = mod2pi(-beta + tmp);
+  return true;
+}
+bool rsl(const Norm& n, double alpha, double beta, double* t, double* p, double* q) {
+  double p2 = -2 + n.d * n.d + 2 * n.cab - 2 * n.d * (n.sa + n.sb);
+  if (p2 < -1e-10) return false;
+  if (p2 < 0) p2 = 0;
+  *p = std::sqrt(p2);
+  const double tmp = std::atan2(n.ca + n.cb, n.d - n.sa - n.sb) - std::atan2(2.0, *p);
+  *t = mod2pi(alpha - tmp);
+  *q = mod2pi(beta - tmp);
+  return true;
+}
+bool rlr(const Norm& n, double alpha, double beta, double* t, double* p, double* q) {
+  const double tmp = (6 - n.d * n.d + 2 * n.cab + 2 * n.d * (n.sa - n.sb)) / 8;
+  if (std::abs(tmp) > 1) return false;
+  *p = mod2pi(kTwoPi - std::acos(tmp));
+  *t = mod2pi(alpha - std::atan2(n.ca - n.cb, n.d - n.sa + n.sb) + *p / 2);
+  *q = mod2pi(alpha - beta - *t + *p);
+  return true;
+}
+bool lrl(const Norm& n, double alpha, double beta, double* t, double* p, double* q) {
+  const double tmp = (6 - n.d * n.d + 2 * n.cab + 2 * n.d * (n.sb - n.sa)) / 8;
+  if (std::abs(tmp) > 1) return false;
+  *p = mod2pi(kTwoPi - std::acos(tmp));
+  *t = mod2pi(-alpha - std::atan2(n.ca - n.cb, n.d + n.sa - n.sb) + *p / 2);
+  *q = mod2pi(beta - alpha - *t + *p);
+  return true;
+}
+
+// Rounding can turn a zero-length arc into a full turn (mod2pi(-1e-17) = 2 pi): snap it back.
+inline double snap(double a) { return a > kTwoPi - 1e-9 ? 0.0 : a; }
+
+using WordFn = bool (*)(const Norm&, double, double, double*, double*, double*);
+constexpr WordFn kWords[6] = {lsl, rsr, lsr, rsl, rlr, lrl};
+
+bool normalise(const Pose2D& a, const Pose2D& b, double radius, Norm* n, double* alpha,
+               double* beta) {
+  if (!is_finite(a) || !is_finite(b) || !std::isfinite(radius) || radius <= 0) return false;
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double phi = std::atan2(dy, dx);
+  n->d = std::hypot(dx, dy) / radius;
+  *alpha = mod2pi(a.yaw - phi);
+  *beta = mod2pi(b.yaw - phi);
+  n->sa = std::sin(*alpha);
+  n->ca = std::cos(*alpha);
+  n->sb = std::sin(*beta);
+  n->cb = std::cos(*beta);
+  n->cab = std::cos(*alpha - *beta);
+  return true;
+}
+
+}  // namespace
+
+int dubins_all(const Pose2D& a, const Pose2D& b, double radius, std::array<DubinsPath, 6>* out) {
+  Norm n{};
+  double alpha = 0, beta = 0;
+  if (!normalise(a, b, radius, &n, &alpha, &beta)) return 0;
+  int count = 0;
+  for (int w = 0; w < 6; ++w) {
+    double t, p, q;
+    if (!kWords[w](n, alpha, beta, &t, &p, &q)) continue;
+    t = snap(t);
+    q = snap(q);
+    DubinsPath& d = (*out)[count++];
+    d.word = static_cast<DubinsWord>(w);
+    d.lengths = {t * radius, p * radius, q * radius};
+    d.radius = radius;
+    d.valid = true;
+  }
+  std::sort(out->begin(), out->begin() + count,
+            [](const DubinsPath& x, const DubinsPath& y) { return x.length() < y.length(); });
+  return count;
+}
+
+DubinsPath dubins_shortest(const Pose2D& a, const Pose2D& b, double radius) {
+  std::array<DubinsPath, 6> all{};
+  const int n = dubins_all(a, b, radius, &all);
+  return n > 0 ? all[0] : DubinsPath{};
+}
+
+double dubins_distance(const Pose2D& a, const Pose2D& b, double radius) {
+  Norm n{};
+  double alpha = 0, beta = 0;
+  if (!normalise(a, b, radius, &n, &alpha, &beta)) return 0.0;
+  double best = 1e300;
+  for (int w = 0; w < 6; ++w) {
+    double t, p, q;
+    if (kWords[w](n, alpha, beta, &t, &p, &q)) best = std::min(best, snap(t) + p + snap(q));
+  }
+  return best * radius;
+}
+
+}  // namespace ffrs

@@ -1,0 +1,394 @@
+#include "ffrs_core/hybrid_astar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace ffrs {
+namespace {
+
+// Open-addressing hash map from a 64-bit bin key to a node index. Its capacity follows the
+// largest search so far, never the map's area; clear() costs O(capacity).
+class BinTable {
+ public:
+  void clear() {
+    if (keys_.empty()) keys_.assign(1 << 14, 0), vals_.assign(1 << 14, -1);
+    else std::fill(keys_.begin(), keys_.end(), 0);
+    size_ = 0;
+  }
+  // Returns a reference to the value slot of `key` (inserting -1 if absent).
+  std::int32_t& at(std::uint64_t key) {
+    if (2 * (size_ + 1) > keys_.size()) grow();
+    const std::uint64_t k = key + 1;
+    std::size_t m = keys_.size() - 1;
+    std::size_t h = hash(k) & m;
+    while (keys_[h] != 0 && keys_[h] != k) h = (h + 1) & m;
+    if (keys_[h] == 0) {
+      keys_[h] = k;
+      vals_[h] = -1;
+      ++size_;
+    }
+    return vals_[h];
+  }
+  std::int32_t find(std::uint64_t key) const {
+    const std::uint64_t k = key + 1;
+    std::size_t m = keys_.size() - 1;
+    std::size_t h = hash(k) & m;
+    while (keys_[h] != 0) {
+      if (keys_[h] == k) return vals_[h];
+      h = (h + 1) & m;
+    }
+    return -1;
+  }
+  std::size_t size() const { return size_; }
+
+ private:
+  static std::size_t hash(std::uint64_t k) {
+    k ^= k >> 33;
+    k *= 0xff51afd7ed558ccdULL;
+    k ^= k >> 33;
+    return static_cast<std::size_t>(k);
+  }
+  void grow() {
+    std::vector<std::uint64_t> ok = std::move(keys_);
+    std::vector<std::int32_t> ov = std::move(vals_);
+    keys_.assign(ok.size() * 2, 0);
+    vals_.assign(ok.size() * 2, -1);
+    size_ = 0;
+    for (std::size_t i = 0; i < ok.size(); ++i)
+      if (ok[i]) at(ok[i] - 1) = ov[i];
+  }
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::int32_t> vals_;
+  std::size_t size_ = 0;
+};
+
+struct Node {
+  double x, y, yaw;
+  double g;
+  std::int32_t parent;
+  float kappa;  // curvature of the primitive that led here
+  float length;
+  std::uint64_t bin;
+  bool closed;
+};
+
+struct OpenItem {
+  double f;
+  double h;
+  std::int32_t node;
+  bool operator<(const OpenItem& o) const {
+    return f > o.f || (f == o.f && h > o.h);  // min-heap on f, ties to the smaller h
+  }
+};
+
+// A primitive: constant curvature over `length`, with precomputed sample offsets in the frame
+// of its start pose.
+struct Primitive {
+  double kappa;
+  double length;
+  double cost;
+  struct Sample {
+    double dx, dy, cos_dyaw, sin_dyaw;
+  };
+  std::vector<Sample> samples;  // excluding the start pose, including the end pose
+  double end_dx, end_dy, end_dyaw;
+};
+
+}  // namespace
+
+struct HybridAStar::Impl {
+  std::shared_ptr<const MapContext> map;
+  std::shared_ptr<const CollisionChecker> checker;
+  SearchParams p;
+  double kappa;
+  double radius;
+  double check_step;
+  ObstacleHeuristic h2d;
+  std::vector<Primitive> prims;
+  std::vector<Node> nodes;
+  std::vector<OpenItem> open;
+  BinTable bins;
+  BinTable back_bins;  // enclosure check
+  std::vector<Pose2D> back_queue;
+  int bins_x, bins_y;
+  double origin_x, origin_y;
+
+  Impl(std::shared_ptr<const MapContext> m, std::shared_ptr<const CollisionChecker> c,
+       const SearchParams& params, double k, double cs, double clearance)
+      : map(std::move(m)),
+        checker(std::move(c)),
+        p(params),
+        kappa(k),
+        radius(1.0 / k),
+        check_step(cs),
+        h2d(map, clearance) {
+    p.heading_bins = std::max(8, p.heading_bins);
+    p.curvature_steps = std::max(1, p.curvature_steps);
+    p.xy_resolution = std::max(1e-3, p.xy_resolution);
+    const GridMap& g = map->grid;
+    origin_x = g.origin().x;
+    origin_y = g.origin().y;
+    bins_x = static_cast<int>(std::ceil(g.size_x() / p.xy_resolution)) + 1;
+    bins_y = static_cast<int>(std::ceil(g.size_y() / p.xy_resolution)) + 1;
+    for (int k2 = -p.curvature_steps; k2 <= p.curvature_steps; ++k2) {
+      Primitive pr;
+      pr.kappa = kappa * k2 / p.curvature_steps;
+      pr.length = p.step;
+      pr.cost = p.step * (1.0 + p.curve_penalty * std::abs(k2) / p.curvature_steps);
+      const int n = std::max(1, static_cast<int>(std::ceil(p.step / check_step)));
+      for (int s = 1; s <= n; ++s) {
+        const Pose2D q = propagate({0, 0, 0}, pr.kappa, p.step * s / n);
+        const double dyaw = pr.kappa * p.step * s / n;
+        pr.samples.push_back({q.x, q.y, std::cos(dyaw), std::sin(dyaw)});
+      }
+      const Pose2D e = propagate({0, 0, 0}, pr.kappa, p.step);
+      pr.end_dx = e.x;
+      pr.end_dy = e.y;
+      pr.end_dyaw = pr.kappa * p.step;
+      prims.push_back(std::move(pr));
+    }
+  }
+
+  std::uint64_t bin_of(double x, double y, double yaw) const {
+    const int bx = static_cast<int>(std::floor((x - origin_x) / p.xy_resolution));
+    const int by = static_cast<int>(std::floor((y - origin_y) / p.xy_resolution));
+    int bt = static_cast<int>(std::floor(mod2pi(yaw) / kTwoPi * p.heading_bins + 0.5));
+    if (bt >= p.heading_bins) bt -= p.heading_bins;
+    return (static_cast<std::uint64_t>(bt) * bins_y + static_cast<std::uint64_t>(by)) * bins_x +
+           static_cast<std::uint64_t>(bx);
+  }
+
+  // Checks a primitive from pose n; true when every sample is free.
+  bool primitive_free(const Node& n, const Primitive& pr) const {
+    const double c = std::cos(n.yaw), s = std::sin(n.yaw);
+    for (const auto& smp : pr.samples) {
+      const double x = n.x + c * smp.dx - s * smp.dy;
+      const double y = n.y + s * smp.dx + c * smp.dy;
+      const double yc = c * smp.cos_dyaw - s * smp.sin_dyaw;
+      const double ys = s * smp.cos_dyaw + c * smp.sin_dyaw;
+      if (!checker->pose_free(x, y, std::atan2(ys, yc))) return false;
+    }
+    return true;
+  }
+
+  // Collision check of a segment chain from `from`: coarse pass first (most failing shots fail
+  // there), then the fine pass.
+  bool chain_free(const Pose2D& from, const std::array<ArcSegment, 3>& segs) const {
+    for (int pass = 0; pass < 2; ++pass) {
+      const double ds = pass == 0 ? 4.0 * check_step : check_step;
+      Pose2D q = from;
+      for (const ArcSegment& sg : segs) {
+        if (sg.length <= 0) continue;
+        const int n = std::max(1, static_cast<int>(std::ceil(sg.length / ds)));
+        for (int k = 1; k <= n; ++k) {
+          const Pose2D r = propagate(q, sg.kappa, sg.length * k / n);
+          if (!checker->pose_free(r)) return false;
+        }
+        q = propagate(q, sg.kappa, sg.length);
+      }
+    }
+    return true;
+  }
+
+  double heuristic(double x, double y, double yaw, const Pose2D& goal) {
+    const double hd = dubins_distance({x, y, yaw}, goal, radius);
+    const double hg = h2d.cost(x, y);
+    return std::max(hd, hg);
+  }
+
+  // Backward reachability from the goal with reversed primitives. Returns true when the set of
+  // bins from which the goal can be reached is exhausted within the budget without containing
+  // the start bin, i.e. the goal is enclosed.
+  bool goal_enclosed(const Pose2D& goal, std::uint64_t start_bin, std::size_t* visited) {
+    back_bins.clear();
+    back_queue.clear();
+    back_queue.push_back(goal);
+    back_bins.at(bin_of(goal.x, goal.y, goal.yaw)) = 0;
+    std::size_t head = 0;
+    while (head < back_queue.size()) {
+      if (back_bins.size() > static_cast<std::size_t>(p.enclosure_budget)) {
+        *visited = back_bins.size();
+        return false;
+      }
+      const Pose2D q = back_queue[head++];
+      for (const Primitive& pr : prims) {
+        // Driving the primitive backwards: a predecessor state that reaches q going forward.
+        const Pose2D r = propagate(q, pr.kappa, -pr.length);
+        const std::uint64_t b = bin_of(r.x, r.y, r.yaw);
+        if (back_bins.find(b) >= 0) continue;
+        bool free = true;
+        const int n = std::max(1, static_cast<int>(std::ceil(pr.length / check_step)));
+        for (int k = 1; k <= n && free; ++k)
+          free = checker->pose_free(propagate(q, pr.kappa, -pr.length * k / n));
+        if (!free) continue;
+        if (b == start_bin) {
+          *visited = back_bins.size();
+          return false;
+        }
+        back_bins.at(b) = 0;
+        back_queue.push_back(r);
+      }
+    }
+    *visited = back_bins.size();
+    return true;
+  }
+
+  SearchResult run(const Pose2D& start, const Pose2D& goal,
+                   std::chrono::steady_clock::time_point deadline) {
+    SearchResult res;
+    nodes.clear();
+    open.clear();
+    bins.clear();
+    h2d.reset({goal.x, goal.y}, {start.x, start.y});
+
+    const double h0 = heuristic(start.x, start.y, start.yaw, goal);
+    if (!std::isfinite(h0)) {
+      res.status = SearchStatus::kNoPath;
+      res.reason = "goal is not connected to the start on the grid (no corridor wide enough)";
+      res.heuristic_cells = h2d.settled();
+      return res;
+    }
+    const std::uint64_t start_bin = bin_of(start.x, start.y, start.yaw);
+    nodes.push_back({start.x, start.y, start.yaw, 0.0, -1, 0.0f, 0.0f, start_bin, false});
+    bins.at(start_bin) = 0;
+    open.push_back({p.heuristic_weight * h0, h0, 0});
+    bool enclosure_checked = p.enclosure_check_after <= 0;
+    int since_shot = 0;
+
+    while (!open.empty()) {
+      std::pop_heap(open.begin(), open.end());
+      const OpenItem item = open.back();
+      open.pop_back();
+      Node& cur = nodes[item.node];
+      if (cur.closed || bins.find(cur.bin) != item.node) continue;
+      cur.closed = true;
+      ++res.expansions;
+
+      if ((res.expansions & 255) == 0 && std::chrono::steady_clock::now() > deadline) {
+        res.status = SearchStatus::kTimeout;
+        res.reason = "search time budget exhausted after " + std::to_string(res.expansions) +
+                     " expansions";
+        break;
+      }
+      if (res.expansions > static_cast<std::size_t>(p.max_expansions)) {
+        res.status = SearchStatus::kExpansionLimit;
+        res.reason = "expansion budget of " + std::to_string(p.max_expansions) + " exhausted";
+        break;
+      }
+      if (!enclosure_checked && res.expansions > static_cast<std::size_t>(p.enclosure_check_after)) {
+        enclosure_checked = true;
+        std::size_t visited = 0;
+        if (goal_enclosed(goal, start_bin, &visited)) {
+          res.status = SearchStatus::kNoPath;
+          res.reason = "the goal pose can only be reached from an enclosed area (" +
+                       std::to_string(visited) + " states) that does not contain the start";
+          break;
+        }
+      }
+
+      // Analytic expansion, more often near the goal.
+      const int interval = std::max(1, static_cast<int>(std::ceil(item.h / p.analytic_every)));
+      if (++since_shot >= interval) {
+        since_shot = 0;
+        std::array<DubinsPath, 6> shots{};
+        const int ns = dubins_all({cur.x, cur.y, cur.yaw}, goal, radius, &shots);
+        for (int k = 0; k < std::min(ns, 3); ++k) {
+          if (shots[k].length() > 1.5 * shots[0].length() + 2.0) break;
+          ++res.dubins_shots;
+          if (chain_free({cur.x, cur.y, cur.yaw}, shots[k].segments())) {
+            // Reconstruct.
+            std::vector<ArcSegment> segs;
+            for (std::int32_t n = item.node; nodes[n].parent >= 0; n = nodes[n].parent)
+              segs.push_back({nodes[n].kappa, nodes[n].length});
+            std::reverse(segs.begin(), segs.end());
+            for (const ArcSegment& s : shots[k].segments())
+              if (s.length > 1e-9) segs.push_back(s);
+            res.segments = std::move(segs);
+            res.length = total_length(res.segments);
+            res.status = SearchStatus::kOk;
+            res.heuristic_cells = h2d.settled();
+            return res;
+          }
+        }
+      }
+
+      const Node base = cur;  // copy: nodes may reallocate below
+      for (const Primitive& pr : prims) {
+        const double c = std::cos(base.yaw), s = std::sin(base.yaw);
+        const double nx = base.x + c * pr.end_dx - s * pr.end_dy;
+        const double ny = base.y + s * pr.end_dx + c * pr.end_dy;
+        const double nyaw = normalize_angle(base.yaw + pr.end_dyaw);
+        const std::uint64_t b = bin_of(nx, ny, nyaw);
+        const std::int32_t existing = bins.find(b);
+        double g = base.g + pr.cost;
+        if (base.parent >= 0) g += p.switch_penalty * std::abs(pr.kappa - base.kappa) / kappa;
+        if (existing >= 0) {
+          const Node& e = nodes[existing];
+          if (e.closed || e.g <= g) continue;
+        }
+        if (!primitive_free(base, pr)) continue;
+        const double h = heuristic(nx, ny, nyaw, goal);
+        if (!std::isfinite(h)) continue;
+        const std::int32_t idx = static_cast<std::int32_t>(nodes.size());
+        nodes.push_back({nx, ny, nyaw, g, item.node, static_cast<float>(pr.kappa),
+                         static_cast<float>(pr.length), b, false});
+        bins.at(b) = idx;
+        open.push_back({g + p.heuristic_weight * h, h, idx});
+        std::push_heap(open.begin(), open.end());
+      }
+    }
+    if (res.status == SearchStatus::kNoPath && res.reason.empty())
+      res.reason = "every reachable state was explored (" + std::to_string(res.expansions) +
+                   " expansions) without a collision-free connection to the goal";
+    res.heuristic_cells = h2d.settled();
+    return res;
+  }
+};
+
+HybridAStar::HybridAStar(std::shared_ptr<const MapContext> map,
+                         std::shared_ptr<const CollisionChecker> checker,
+                         const SearchParams& params, double kappa, double check_step,
+                         double heuristic_clearance)
+    : impl_(std::make_unique<Impl>(std::move(map), std::move(checker), params, kappa, check_step,
+                                   heuristic_clearance)) {}
+
+HybridAStar::~HybridAStar() = default;
+
+SearchResult HybridAStar::search(const Pose2D& start, const Pose2D& goal,
+                                 std::chrono::steady_clock::time_point deadline) {
+  return impl_->run(start, goal, deadline);
+}
+
+double total_length(const std::vector<ArcSegment>& segments) {
+  double l = 0.0;
+  for (const auto& s : segments) l += s.length;
+  return l;
+}
+
+Path sample_segments(const Pose2D& start, const std::vector<ArcSegment>& segments, int n) {
+  Path out;
+  const double total = total_length(segments);
+  n = std::max(1, n);
+  out.reserve(n + 1);
+  out.push_back(start);
+  Pose2D seg_start = start;
+  std::size_t si = 0;
+  double seg_pos = 0.0;  // arc length at the start of segment si
+  for (int k = 1; k < n; ++k) {
+    const double s = total * k / n;
+    while (si + 1 < segments.size() && s > seg_pos + segments[si].length) {
+      seg_start = propagate(seg_start, segments[si].kappa, segments[si].length);
+      seg_pos += segments[si].length;
+      ++si;
+    }
+    out.push_back(propagate(seg_start, segments[si].kappa, s - seg_pos));
+  }
+  // The end pose exactly, integrated over all segments.
+  Pose2D e = start;
+  for (const auto& sg : segments) e = propagate(e, sg.kappa, sg.length);
+  out.push_back(e);
+  return out;
+}
+
+}  // namespace ffrs

@@ -1,0 +1,112 @@
+#include "ffrs_core/obstacle_heuristic.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ffrs {
+namespace {
+constexpr double kSqrt2 = 1.41421356237309505;
+}
+
+ObstacleHeuristic::ObstacleHeuristic(std::shared_ptr<const MapContext> map, double clearance)
+    : map_(std::move(map)) {
+  const GridMap& g = map_->grid;
+  w_ = g.width();
+  h_ = g.height();
+  res_ = g.resolution();
+  const std::size_t n = static_cast<std::size_t>(w_) * h_;
+  pass_.resize(n);
+  for (int j = 0; j < h_; ++j)
+    for (int i = 0; i < w_; ++i)
+      pass_[g.index(i, j)] = !g.blocked(i, j) && map_->distance.distance(i, j) >= clearance;
+  g_.resize(n);
+  stamp_.assign(n, 0);
+  closed_.assign(n, 0);
+}
+
+void ObstacleHeuristic::reset(Point2 goal, Point2 start) {
+  ++gen_;
+  if (gen_ == 0) {  // wrapped: invalidate everything once every 2^32 goals
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    gen_ = 1;
+  }
+  open_.clear();
+  settled_ = 0;
+  const GridMap& g = map_->grid;
+  start_i_ = std::clamp(g.cell_x(start.x), 0, w_ - 1);
+  start_j_ = std::clamp(g.cell_y(start.y), 0, h_ - 1);
+  const int gi = g.cell_x(goal.x), gj = g.cell_y(goal.y);
+  goal_valid_ = g.in_bounds(gi, gj);
+  if (!goal_valid_) return;
+  const int idx = static_cast<int>(g.index(gi, gj));
+  stamp_[idx] = gen_;
+  closed_[idx] = 0;
+  g_[idx] = 0.0f;
+  open_.push_back({0.0f, idx});
+}
+
+double ObstacleHeuristic::settle(int target) {
+  auto octile = [this](int idx) {
+    const int dx = std::abs(idx % w_ - start_i_), dy = std::abs(idx / w_ - start_j_);
+    return res_ * (std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy));
+  };
+  static constexpr int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDj[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  while (!open_.empty()) {
+    std::pop_heap(open_.begin(), open_.end());
+    const Item it = open_.back();
+    open_.pop_back();
+    const int idx = it.idx;
+    if (closed_[idx] && stamp_[idx] == gen_) continue;
+    closed_[idx] = 1;
+    ++settled_;
+    const int i = idx % w_, j = idx / w_;
+    const float gi = g_[idx];
+    for (int k = 0; k < 8; ++k) {
+      const int ni = i + kDi[k], nj = j + kDj[k];
+      if (ni < 0 || nj < 0 || ni >= w_ || nj >= h_) continue;
+      const int nidx = nj * w_ + ni;
+      if (!traversable(nidx)) continue;
+      if (k >= 4 && (!traversable(j * w_ + ni) || !traversable(nj * w_ + i))) continue;
+      const float ng = gi + static_cast<float>(k < 4 ? res_ : kSqrt2 * res_);
+      if (stamp_[nidx] != gen_) {
+        stamp_[nidx] = gen_;
+        closed_[nidx] = 0;
+      } else if (closed_[nidx] || g_[nidx] <= ng) {
+        continue;
+      }
+      g_[nidx] = ng;
+      open_.push_back({static_cast<float>(ng + octile(nidx)), nidx});
+      std::push_heap(open_.begin(), open_.end());
+    }
+    if (idx == target) return gi;
+  }
+  return kUnreachable;
+}
+
+double ObstacleHeuristic::cost(double x, double y) {
+  if (!goal_valid_) return kUnreachable;
+  const GridMap& g = map_->grid;
+  const int i = g.cell_x(x), j = g.cell_y(y);
+  if (!g.in_bounds(i, j)) return kUnreachable;
+  const int idx = j * w_ + i;
+  auto value = [this](int id) -> double {
+    if (stamp_[id] == gen_ && closed_[id]) return g_[id];
+    return settle(id);
+  };
+  if (traversable(idx)) return value(idx);
+  if (stamp_[idx] == gen_ && closed_[idx]) return g_[idx];  // the goal cell itself
+  double best = kUnreachable;
+  for (int dj = -2; dj <= 2; ++dj) {
+    for (int di = -2; di <= 2; ++di) {
+      const int ni = i + di, nj = j + dj;
+      if (!g.in_bounds(ni, nj)) continue;
+      const int nidx = nj * w_ + ni;
+      if (!traversable(nidx)) continue;
+      best = std::min(best, value(nidx) + res_ * std::hypot(di, dj));
+    }
+  }
+  return best;
+}
+
+}  // namespace ffrs

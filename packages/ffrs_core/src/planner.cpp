@@ -1,0 +1,306 @@
+#include "ffrs_core/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+
+namespace ffrs {
+
+const char* to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk: return "ok";
+    case PlanStatus::kInvalidInput: return "invalid_input";
+    case PlanStatus::kStartOutsideMap: return "start_outside_map";
+    case PlanStatus::kGoalOutsideMap: return "goal_outside_map";
+    case PlanStatus::kStartInCollision: return "start_in_collision";
+    case PlanStatus::kGoalInCollision: return "goal_in_collision";
+    case PlanStatus::kNoPath: return "no_path";
+    case PlanStatus::kTimeout: return "timeout";
+    case PlanStatus::kInvalidPath: return "invalid_path";
+  }
+  return "?";
+}
+
+const char* to_string(PathSource s) {
+  switch (s) {
+    case PathSource::kNone: return "none";
+    case PathSource::kSmoothed: return "smoothed";
+    case PathSource::kEarlierIterate: return "earlier_iterate";
+    case PathSource::kUnsmoothed: return "unsmoothed";
+  }
+  return "?";
+}
+
+bool validate(const PlannerParams& p, std::string* error) {
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (!validate(p.robot, error)) return false;
+  const SearchParams& s = p.search;
+  if (!(s.xy_resolution > 0 && s.xy_resolution <= 10)) return fail("search.xy_resolution must be in (0, 10] m");
+  if (s.heading_bins < 8 || s.heading_bins > 720) return fail("search.heading_bins must be in [8, 720]");
+  if (!(s.step > 0 && s.step <= 20)) return fail("search.step must be in (0, 20] m");
+  if (s.curvature_steps < 1 || s.curvature_steps > 10) return fail("search.curvature_steps must be in [1, 10]");
+  if (!(s.curve_penalty >= 0 && s.curve_penalty <= 10)) return fail("search.curve_penalty must be in [0, 10]");
+  if (!(s.switch_penalty >= 0 && s.switch_penalty <= 100)) return fail("search.switch_penalty must be in [0, 100] m");
+  if (!(s.heuristic_weight >= 1 && s.heuristic_weight <= 10)) return fail("search.heuristic_weight must be in [1, 10]");
+  if (!(s.analytic_every > 0)) return fail("search.analytic_every must be positive");
+  if (s.max_expansions < 1) return fail("search.max_expansions must be positive");
+  if (!(s.time_budget > 0 && s.time_budget <= 3600)) return fail("search.time_budget must be in (0, 3600] s");
+  const SmootherParams& m = p.smoother;
+  if (!(m.w_obstacle >= 0 && m.w_curvature >= 0 && m.w_smoothness >= 0) ||
+      !std::isfinite(m.w_obstacle + m.w_curvature + m.w_smoothness))
+    return fail("smoother weights must be finite and >= 0");
+  if (!(m.d_max >= 0 && m.d_max <= 100)) return fail("smoother.d_max must be in [0, 100] m");
+  if (m.max_iterations < 0 || m.max_iterations > 100000) return fail("smoother.max_iterations must be in [0, 100000]");
+  if (!(m.x_sat >= 0 && m.x_sat <= 1000)) return fail("smoother.x_sat must be in [0, 1000]");
+  if (!(m.max_step > 0 && m.max_step <= 10)) return fail("smoother.max_step must be in (0, 10] m");
+  if (!(p.kappa_margin >= 0 && p.kappa_margin < 0.5)) return fail("kappa_margin must be in [0, 0.5)");
+  if (!(p.smoother_kappa_margin >= 0 && p.smoother_kappa_margin < 0.5)) return fail("smoother_kappa_margin must be in [0, 0.5)");
+  if (!(p.path_spacing >= 0.05 && p.path_spacing <= 1.0)) return fail("path_spacing must be in [0.05, 1] m");
+  if (!(p.lead_length >= 0 && p.lead_length <= 10)) return fail("lead_length must be in [0, 10] m");
+  if (!(p.collision_margin >= 0 && p.collision_margin <= 2)) return fail("collision_margin must be in [0, 2] m");
+  if (!(p.validation_margin >= 0 && p.validation_margin <= p.collision_margin + 1e-12))
+    return fail("validation_margin must be in [0, collision_margin] m");
+  if (!(p.tight_margin >= p.validation_margin && p.tight_margin <= p.collision_margin))
+    return fail("tight_margin must be in [validation_margin, collision_margin] m");
+  if (!(p.tight_kappa_margin >= 0 && p.tight_kappa_margin <= p.kappa_margin))
+    return fail("tight_kappa_margin must be in [0, kappa_margin]");
+  if (!(p.tight_step > 0 && p.tight_step <= 20)) return fail("tight_step must be in (0, 20] m");
+  if (!(p.max_heading_error > 0 && p.max_heading_error <= kPi)) return fail("max_heading_error must be in (0, pi] rad");
+  return true;
+}
+
+Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& params)
+    : map_(std::move(map)), params_(params) {
+  if (!map_) {
+    params_error_ = "no map";
+    return;
+  }
+  if (!validate(params_, &params_error_)) return;
+  params_error_.clear();
+  const double kmax = params_.robot.kappa_max;
+  const double ksearch = (1.0 - params_.kappa_margin) * kmax;
+  search_checker_ = std::make_shared<CollisionChecker>(map_, params_.robot.footprint,
+                                                       params_.collision_margin);
+  validation_checker_ = std::make_shared<CollisionChecker>(map_, params_.robot.footprint,
+                                                           params_.validation_margin);
+  // Spacing of collision checks so that the inflation covers the footprint between two checks:
+  // a footprint point moves at most (1 + r * kappa) per metre of arc, r the farthest corner.
+  const Footprint& f = params_.robot.footprint;
+  const double r_corner = std::hypot(std::max(f.front(), f.rear_overhang), 0.5 * f.width);
+  // Part of the margin is reserved for the chord-heading rotation at the finest output spacing.
+  const double chord_reserve = r_corner * 0.25 * params_.path_spacing * 0.5 * ksearch;
+  auto check_step_for = [&](double margin) {
+    return std::clamp(2.0 * std::max(margin - params_.validation_margin - chord_reserve, 0.01) /
+                          (1.0 + r_corner * ksearch),
+                      0.02, 0.5);
+  };
+  const double check_step = check_step_for(params_.collision_margin);
+  // 2-D heuristic cells: the robot's half width must fit around the cell centre.
+  const double clearance = std::min(0.5 * f.width, 0.5 * map_->grid.resolution() + 0.5 * f.width);
+  search_ = std::make_unique<HybridAStar>(map_, search_checker_, params_.search, ksearch,
+                                          check_step, clearance);
+  if (params_.tight_retry) {
+    tight_checker_ = std::make_shared<CollisionChecker>(map_, params_.robot.footprint,
+                                                        params_.tight_margin);
+    SearchParams tp = params_.search;
+    tp.step = params_.tight_step;
+    tp.curvature_steps = params_.search.curvature_steps + 1;
+    tp.enclosure_check_after = 1;  // the normal search already failed: check at once
+    const double ktight = (1.0 - params_.tight_kappa_margin) * kmax;
+    tight_search_ = std::make_unique<HybridAStar>(map_, tight_checker_, tp, ktight,
+                                                  check_step_for(params_.tight_margin), clearance);
+  }
+  SmootherParams sp = params_.smoother;
+  sp.kappa_max = (1.0 - params_.smoother_kappa_margin) * kmax;
+  sp.kappa_limit = 0.995 * kmax;
+  smoother_ = std::make_unique<Smoother>(map_, sp);
+}
+
+Planner::~Planner() = default;
+
+PlanResult Planner::plan(const Pose2D& start, const Pose2D& goal) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult r;
+  try {
+    r = plan_impl(start, goal);
+  } catch (const std::bad_alloc&) {
+    r = PlanResult{};
+    r.status = PlanStatus::kInvalidInput;
+    r.reason = "out of memory while planning";
+  } catch (const std::exception& e) {
+    r = PlanResult{};
+    r.status = PlanStatus::kInvalidInput;
+    r.reason = std::string("internal error: ") + e.what();
+  }
+  r.total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+namespace {
+std::vector<Point2> to_points(const Path& p) {
+  std::vector<Point2> out(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) out[i] = {p[i].x, p[i].y};
+  return out;
+}
+Path to_path(const std::vector<Point2>& pts, const Pose2D& start, const Pose2D& goal) {
+  Path p(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) p[i] = {pts[i].x, pts[i].y, 0.0};
+  assign_yaws(&p, start.yaw, goal.yaw);
+  return p;
+}
+}  // namespace
+
+SearchResult Planner::run_search(bool tight, const Pose2D& start, const Pose2D& goal,
+                                 std::chrono::steady_clock::time_point deadline,
+                                 std::vector<ArcSegment>* segs) {
+  const CollisionChecker& checker = tight ? *tight_checker_ : *search_checker_;
+  // Straight lead-in and lead-out where they fit: the first and last segments then point
+  // exactly along the start and goal headings.
+  const double lead = tight ? 0.0 : params_.lead_length;
+  Pose2D s1 = start, g1 = goal;
+  bool lead_in = false, lead_out = false;
+  if (lead > 0) {
+    const Pose2D q = propagate(start, 0.0, lead);
+    if (checker.segment_free({start.x, start.y}, {q.x, q.y}, 0.05)) {
+      s1 = q;
+      lead_in = true;
+    }
+    const Pose2D e = propagate(goal, 0.0, -lead);
+    if (checker.segment_free({e.x, e.y}, {goal.x, goal.y}, 0.05)) {
+      g1 = e;
+      lead_out = true;
+    }
+  }
+  SearchResult sr = (tight ? tight_search_ : search_)->search(s1, g1, deadline);
+  segs->clear();
+  if (sr.status != SearchStatus::kOk) return sr;
+  if (lead_in) segs->push_back({0.0, lead});
+  segs->insert(segs->end(), sr.segments.begin(), sr.segments.end());
+  if (lead_out) segs->push_back({0.0, lead});
+  return sr;
+}
+
+PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  PlanResult r;
+  auto done = [&r](PlanStatus s, std::string why) {
+    r.status = s;
+    r.reason = std::move(why);
+    return r;
+  };
+  if (!params_error_.empty()) return done(PlanStatus::kInvalidInput, params_error_);
+  if (!is_finite(start)) return done(PlanStatus::kInvalidInput, "start pose is not finite");
+  if (!is_finite(goal)) return done(PlanStatus::kInvalidInput, "goal pose is not finite");
+  const GridMap& grid = map_->grid;
+  if (!grid.contains(start.x, start.y))
+    return done(PlanStatus::kStartOutsideMap, "start position lies outside the map");
+  if (!grid.contains(goal.x, goal.y))
+    return done(PlanStatus::kGoalOutsideMap, "goal position lies outside the map");
+  if (!validation_checker_->pose_free(start))
+    return done(PlanStatus::kStartInCollision,
+                "start footprint overlaps an occupied or unknown cell or leaves the map");
+  if (!validation_checker_->pose_free(goal))
+    return done(PlanStatus::kGoalInCollision,
+                "goal footprint overlaps an occupied or unknown cell or leaves the map");
+  if (std::hypot(goal.x - start.x, goal.y - start.y) < 1e-6 &&
+      std::abs(normalize_angle(goal.yaw - start.yaw)) < 1e-6) {
+    r.path = {start};
+    r.source = PathSource::kUnsmoothed;
+    return done(PlanStatus::kOk, "start equals goal");
+  }
+
+  const auto deadline =
+      t0 + std::chrono::duration_cast<clock::duration>(
+               std::chrono::duration<double>(params_.search.time_budget));
+  std::vector<ArcSegment> segs;
+  SearchResult sr = run_search(false, start, goal, deadline, &segs);
+  if (sr.status == SearchStatus::kNoPath && tight_search_ && clock::now() < deadline) {
+    std::vector<ArcSegment> tight_segs;
+    SearchResult tr = run_search(true, start, goal, deadline, &tight_segs);
+    tr.expansions += sr.expansions;
+    if (tr.status == SearchStatus::kNoPath) tr.reason = sr.reason + "; tight retry: " + tr.reason;
+    sr = std::move(tr);
+    segs = std::move(tight_segs);
+  }
+  r.expansions = sr.expansions;
+  r.search_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  if (sr.status == SearchStatus::kNoPath) return done(PlanStatus::kNoPath, sr.reason);
+  if (sr.status != SearchStatus::kOk) return done(PlanStatus::kTimeout, sr.reason);
+
+  ValidationParams vp;
+  vp.kappa_max = params_.robot.kappa_max;
+  vp.max_spacing = 1.0;
+  vp.max_heading_error = params_.max_heading_error;
+  auto accept = [&](Path p, PathSource src, const ValidationReport& rep) {
+    r.path = std::move(p);
+    r.source = src;
+    r.validation = rep;
+    r.length = 0;
+    for (std::size_t i = 1; i < r.path.size(); ++i)
+      r.length += std::hypot(r.path[i].x - r.path[i - 1].x, r.path[i].y - r.path[i - 1].y);
+  };
+
+  // The search certified the exact curve with an inflated footprint; a polyline sampled from it
+  // turns the footprint to each chord's heading, which moves its corners by about
+  // r * spacing / (2 R). When that breaks a tight passage, sample finer (up to 4x).
+  const auto t1 = clock::now();
+  const double total = total_length(segs);
+  std::string first_failure;
+  for (int level = 0; level < 3; ++level) {
+    const double spacing = params_.path_spacing / (1 << level);
+    const int n = std::max(2, static_cast<int>(std::ceil(total / spacing - 1e-9)));
+    Path raw = sample_segments(start, segs, n);
+    raw.front() = start;
+    raw.back() = goal;
+    assign_yaws(&raw, start.yaw, goal.yaw);
+    if (level == 0) r.raw_path = raw;
+    if (params_.smooth && raw.size() >= 5) {
+      const SmootherResult sm = smoother_->smooth(to_points(raw), params_.fallback);
+      r.smoother_iterations = sm.iterations;
+      r.smoother_stop = sm.stop;
+      Path cand = to_path(sm.points, start, goal);
+      ValidationReport rep = validate_path(cand, start, goal, *validation_checker_, vp);
+      if (rep.ok) {
+        accept(std::move(cand), PathSource::kSmoothed, rep);
+        break;
+      }
+      if (!params_.fallback) {
+        accept(std::move(cand), PathSource::kSmoothed, rep);
+        r.smooth_ms = std::chrono::duration<double, std::milli>(clock::now() - t1).count();
+        return done(PlanStatus::kInvalidPath, "smoothed path fails validation: " + rep.reason);
+      }
+      if (first_failure.empty()) first_failure = "smoothed path: " + rep.reason;
+      // Earlier iterates, halving back towards the unsmoothed path.
+      for (int k = static_cast<int>(sm.history.size()) / 2; k >= 1; k /= 2) {
+        Path c = to_path(sm.history[k], start, goal);
+        ValidationReport rk = validate_path(c, start, goal, *validation_checker_, vp);
+        if (rk.ok) {
+          accept(std::move(c), PathSource::kEarlierIterate, rk);
+          r.reason = first_failure + "; returned smoother iterate " + std::to_string(k);
+          break;
+        }
+      }
+      if (r.source != PathSource::kNone) break;
+    }
+    ValidationReport rr = validate_path(raw, start, goal, *validation_checker_, vp);
+    if (rr.ok) {
+      accept(std::move(raw), PathSource::kUnsmoothed, rr);
+      if (!first_failure.empty()) r.reason = first_failure + "; returned the unsmoothed path";
+      break;
+    }
+    if (first_failure.empty()) first_failure = "search path: " + rr.reason;
+  }
+  r.smooth_ms = std::chrono::duration<double, std::milli>(clock::now() - t1).count();
+  if (r.source == PathSource::kNone)
+    return done(PlanStatus::kInvalidPath, "no candidate passes validation: " + first_failure);
+  r.status = PlanStatus::kOk;
+  return r;
+}
+
+}  // namespace ffrs

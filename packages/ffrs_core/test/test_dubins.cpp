@@ -1,0 +1,53 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "ffrs_core/dubins.hpp"
+
+namespace ffrs {
+namespace {
+
+Pose2D end_of(const Pose2D& a, const DubinsPath& d) {
+  Pose2D q = a;
+  for (const ArcSegment& s : d.segments()) q = propagate(q, s.kappa, s.length);
+  return q;
+}
+
+TEST(Dubins, EveryWordReachesTheGoal) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-30, 30), th(-kPi, kPi);
+  for (int k = 0; k < 2000; ++k) {
+    const Pose2D a{u(rng), u(rng), th(rng)}, b{u(rng), u(rng), th(rng)};
+    std::array<DubinsPath, 6> all{};
+    const int n = dubins_all(a, b, 5.0, &all);
+    ASSERT_GE(n, 1);
+    for (int i = 0; i < n; ++i) {
+      const Pose2D e = end_of(a, all[i]);
+      ASSERT_NEAR(e.x, b.x, 1e-6);
+      ASSERT_NEAR(e.y, b.y, 1e-6);
+      ASSERT_NEAR(std::abs(normalize_angle(e.yaw - b.yaw)), 0.0, 1e-6);
+      if (i > 0) {
+        ASSERT_LE(all[i - 1].length(), all[i].length());
+      }
+    }
+    ASSERT_NEAR(dubins_distance(a, b, 5.0), all[0].length(), 1e-9);
+    // Never shorter than the straight line.
+    ASSERT_GE(all[0].length() + 1e-9, std::hypot(b.x - a.x, b.y - a.y));
+  }
+}
+
+TEST(Dubins, KnownLengths) {
+  EXPECT_NEAR(dubins_distance({0, 0, 0}, {10, 0, 0}, 5.0), 10.0, 1e-9);
+  // Half turn to the left: a semicircle of radius 5.
+  EXPECT_NEAR(dubins_distance({0, 0, 0}, {0, 10, kPi}, 5.0), kPi * 5.0, 1e-9);
+  // Quarter turn.
+  EXPECT_NEAR(dubins_distance({0, 0, 0}, {5, 5, kPi / 2}, 5.0), kPi * 2.5, 1e-9);
+}
+
+TEST(Dubins, RejectsNonFinite) {
+  EXPECT_FALSE(dubins_shortest({std::nan(""), 0, 0}, {1, 1, 0}, 5.0).valid);
+  EXPECT_FALSE(dubins_shortest({0, 0, 0}, {1, 1, 0}, -1.0).valid);
+}
+
+}  // namespace
+}  // namespace ffrs

@@ -1,0 +1,109 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "ffrs_core/hybrid_astar.hpp"
+#include "test_util.hpp"
+
+namespace ffrs {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Fixture {
+  std::shared_ptr<const MapContext> ctx;
+  std::shared_ptr<const CollisionChecker> checker;
+  std::unique_ptr<HybridAStar> search;
+  explicit Fixture(GridMap g, double kappa = 0.19, SearchParams sp = {}) {
+    ctx = test::make_context(std::move(g));
+    checker = std::make_shared<CollisionChecker>(ctx, Footprint{}, 0.1);
+    search = std::make_unique<HybridAStar>(ctx, checker, sp, kappa, 0.1, 1.0);
+  }
+};
+
+Pose2D end_of(const Pose2D& s, const std::vector<ArcSegment>& segs) {
+  Pose2D q = s;
+  for (const auto& g : segs) q = propagate(q, g.kappa, g.length);
+  return q;
+}
+
+TEST(HybridAStar, ReachesExactGoalWithBoundedCurvatureForwardOnly) {
+  // A wall with a gap forces a detour.
+  Fixture f(test::make_grid(80, 60, 1.0, {{38, 41, 0, 40}}));
+  const Pose2D s{10, 10, 0}, g{70, 10, -kPi / 2};
+  const auto r = f.search->search(s, g, Clock::now() + std::chrono::seconds(5));
+  ASSERT_EQ(r.status, SearchStatus::kOk) << r.reason;
+  const Pose2D e = end_of(s, r.segments);
+  EXPECT_NEAR(e.x, g.x, 1e-6);
+  EXPECT_NEAR(e.y, g.y, 1e-6);
+  EXPECT_NEAR(std::abs(normalize_angle(e.yaw - g.yaw)), 0.0, 1e-6);
+  for (const auto& sg : r.segments) {
+    EXPECT_LE(std::abs(sg.kappa), 0.19 + 1e-9);
+    EXPECT_GE(sg.length, 0.0);  // forward only
+  }
+  // The path really goes around the wall: every sampled pose is collision-free.
+  const Path p = sample_segments(s, r.segments, static_cast<int>(r.length / 0.1));
+  for (const auto& q : p) ASSERT_TRUE(f.checker->pose_free(q));
+  double max_y = 0;
+  for (const auto& q : p) max_y = std::max(max_y, q.y);
+  EXPECT_GT(max_y, 41.0 + 1.0);  // over the wall, with the half width
+  EXPECT_GT(r.length, 85.0);
+}
+
+TEST(HybridAStar, PrimitivesFollowTheConfiguredRadius) {
+  // A larger turning radius gives a longer path for the same U-turn.
+  const GridMap g = test::make_grid(120, 80, 1.0);
+  Fixture tight(g, 0.2), wide(g, 0.08);
+  const Pose2D s{30, 40, 0}, goal{30, 60, kPi};
+  const auto a = tight.search->search(s, goal, Clock::now() + std::chrono::seconds(5));
+  const auto b = wide.search->search(s, goal, Clock::now() + std::chrono::seconds(5));
+  ASSERT_EQ(a.status, SearchStatus::kOk);
+  ASSERT_EQ(b.status, SearchStatus::kOk);
+  for (const auto& sg : b.segments) EXPECT_LE(std::abs(sg.kappa), 0.08 + 1e-9);
+  EXPECT_GT(b.length, a.length);
+}
+
+TEST(HybridAStar, EnclosedStartIsNoPath) {
+  // The start sits in a closed box.
+  Fixture f(test::make_grid(60, 60, 1.0, {{5, 25, 5, 5}, {5, 25, 25, 25}, {5, 5, 5, 25}, {25, 25, 5, 25}}));
+  const auto r = f.search->search({15, 15, 0}, {45, 45, 0}, Clock::now() + std::chrono::seconds(5));
+  EXPECT_EQ(r.status, SearchStatus::kNoPath);
+  EXPECT_FALSE(r.reason.empty());
+}
+
+TEST(HybridAStar, GoalFacingAWallAtItsBackIsNoPathQuickly) {
+  // Goal 1.2 m in front of a wall, facing away from it: no forward path can arrive.
+  SearchParams sp;
+  sp.enclosure_check_after = 50;
+  Fixture f(test::make_grid(80, 60, 1.0, {{0, 79, 0, 1}}), 0.19, sp);
+  const auto t0 = Clock::now();
+  const auto r = f.search->search({40, 40, 0}, {40, 3.3, kPi / 2}, Clock::now() + std::chrono::seconds(5));
+  EXPECT_EQ(r.status, SearchStatus::kNoPath);
+  EXPECT_NE(r.reason.find("enclosed"), std::string::npos) << r.reason;
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 2.0);
+}
+
+TEST(HybridAStar, TimeBudgetIsHonoured) {
+  SearchParams sp;
+  sp.enclosure_check_after = 0;
+  Fixture f(test::make_grid(400, 400, 1.0, {{0, 399, 0, 1}}), 0.19, sp);
+  const auto r = f.search->search({200, 200, 0}, {200, 3.3, kPi / 2}, Clock::now() + std::chrono::milliseconds(50));
+  EXPECT_EQ(r.status, SearchStatus::kTimeout);
+}
+
+TEST(SampleSegments, EqualSpacingAndExactEnds) {
+  const std::vector<ArcSegment> segs{{0.0, 3.0}, {0.2, 4.0}, {-0.1, 2.5}};
+  const Pose2D s{1, 2, 0.3};
+  const Path p = sample_segments(s, segs, 19);
+  ASSERT_EQ(p.size(), 20u);
+  const Pose2D e = end_of(s, segs);
+  EXPECT_NEAR(p.back().x, e.x, 1e-9);
+  EXPECT_NEAR(p.back().y, e.y, 1e-9);
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const double d = std::hypot(p[i].x - p[i - 1].x, p[i].y - p[i - 1].y);
+    EXPECT_NEAR(d, 9.5 / 19, 0.01);
+  }
+}
+
+}  // namespace
+}  // namespace ffrs

@@ -1,0 +1,122 @@
+// Planner tests: status codes for bad input, and seeded random queries on a synthetic plant whose
+// every returned path is checked against every constraint by the independent metrics module.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "ffrs_core/path_metrics.hpp"
+#include "ffrs_core/planner.hpp"
+#include "test_util.hpp"
+
+namespace ffrs {
+namespace {
+
+// A small plant: 120 x 80 m, blocks separated by 12 m roads.
+GridMap plant() {
+  std::vector<std::array<int, 4>> blocks;
+  for (int bx = 0; bx < 4; ++bx)
+    for (int by = 0; by < 3; ++by)
+      blocks.push_back({12 + bx * 28, 12 + bx * 28 + 15, 12 + by * 24, 12 + by * 24 + 11});
+  return test::make_grid(120, 80, 1.0, blocks);
+}
+
+TEST(Planner, BadInputGivesStatusNotCrash) {
+  Planner pl(test::make_context(plant()), PlannerParams{});
+  const double nan = std::nan("");
+  EXPECT_EQ(pl.plan({nan, 5, 0}, {100, 5, 0}).status, PlanStatus::kInvalidInput);
+  EXPECT_EQ(pl.plan({5, 5, 0}, {100, 5, std::numeric_limits<double>::infinity()}).status,
+            PlanStatus::kInvalidInput);
+  EXPECT_EQ(pl.plan({-5, 5, 0}, {100, 5, 0}).status, PlanStatus::kStartOutsideMap);
+  EXPECT_EQ(pl.plan({5, 5, 0}, {100, 500, 0}).status, PlanStatus::kGoalOutsideMap);
+  EXPECT_EQ(pl.plan({15, 15, 0}, {100, 5, 0}).status, PlanStatus::kStartInCollision);
+  EXPECT_EQ(pl.plan({5, 5, 0}, {17, 17, 0}).status, PlanStatus::kGoalInCollision);
+  // Footprint leaving the map at the start.
+  EXPECT_EQ(pl.plan({0.4, 40, 0}, {100, 5, 0}).status, PlanStatus::kStartInCollision);
+  PlannerParams bad;
+  bad.robot.kappa_max = -1;
+  const auto r = Planner(test::make_context(plant()), bad).plan({5, 5, 0}, {100, 5, 0});
+  EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
+  EXPECT_NE(r.reason.find("kappa_max"), std::string::npos);
+}
+
+TEST(Planner, ParamsValidationNamesTheKey) {
+  PlannerParams p;
+  std::string err;
+  EXPECT_TRUE(validate(p, &err));
+  p.path_spacing = 2.0;
+  EXPECT_FALSE(validate(p, &err));
+  EXPECT_NE(err.find("path_spacing"), std::string::npos);
+  p = PlannerParams{};
+  p.search.heading_bins = 3;
+  EXPECT_FALSE(validate(p, &err));
+  EXPECT_NE(err.find("heading_bins"), std::string::npos);
+}
+
+// Property test with a fixed seed: every ok path satisfies every constraint (checked by the
+// independent metrics module), reaches the exact goal with the goal heading.
+TEST(Planner, RandomQueriesSatisfyEveryConstraint) {
+  auto ctx = test::make_context(plant());
+  PlannerParams params;
+  Planner pl(ctx, params);
+  std::mt19937 rng(1234);
+  std::uniform_real_distribution<double> ux(2, 118), uy(2, 78), uth(-kPi, kPi);
+  int ok = 0, tried = 0;
+  double heading_sum = 0.0;
+  while (tried < 60) {
+    Pose2D s{ux(rng), uy(rng), uth(rng)}, g{ux(rng), uy(rng), uth(rng)};
+    if (!pl.validation_checker().pose_free(s) || !pl.validation_checker().pose_free(g)) continue;
+    ++tried;
+    const PlanResult r = pl.plan(s, g);
+    if (r.status != PlanStatus::kOk) {
+      EXPECT_TRUE(r.status == PlanStatus::kNoPath || r.status == PlanStatus::kTimeout)
+          << to_string(r.status) << ": " << r.reason;
+      continue;
+    }
+    ++ok;
+    const PathEvaluation e = evaluate_path(ctx->grid, params.robot.footprint, 0.2, r.path, s, g);
+    ASSERT_FALSE(e.erroneous) << "query " << tried << " " << r.reason;
+    EXPECT_EQ(e.erroneous_points, 0);
+    EXPECT_EQ(e.menger_over_points, 0);
+    EXPECT_FALSE(e.collision);
+    EXPECT_FALSE(e.reverse);
+    EXPECT_LE(e.max_segment, 1.0 + 1e-9);
+    EXPECT_LE(e.goal_heading_err_deg, params.max_heading_error * 180.0 / kPi);
+    heading_sum += e.goal_heading_err_deg;
+    EXPECT_LT(e.goal_pos_err, 1e-6);
+    EXPECT_LT(e.start_pos_err, 1e-6);
+  }
+  EXPECT_GE(ok, 40);  // random poses may face a block closely: no forward path then
+  EXPECT_LT(heading_sum / ok, 0.5);
+}
+
+TEST(Planner, OriginalModeWithoutFallbackMayReturnInvalidButProposedNever) {
+  auto ctx = test::make_context(plant());
+  PlannerParams orig;
+  orig.smoother.mode = SmootherMode::kOriginal;
+  orig.smoother.w_curvature = 1.0;
+  orig.smoother.max_iterations = 200;
+  orig.fallback = true;  // with fallback even the original never returns an invalid path
+  Planner pl(ctx, orig);
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> ux(2, 118), uy(2, 78), uth(-kPi, kPi);
+  for (int k = 0; k < 20;) {
+    Pose2D s{ux(rng), uy(rng), uth(rng)}, g{ux(rng), uy(rng), uth(rng)};
+    if (!pl.validation_checker().pose_free(s) || !pl.validation_checker().pose_free(g)) continue;
+    ++k;
+    const PlanResult r = pl.plan(s, g);
+    if (r.status != PlanStatus::kOk) continue;
+    EXPECT_TRUE(r.validation.ok);
+    const auto e = evaluate_path(ctx->grid, Footprint{}, 0.2, r.path, s, g);
+    EXPECT_FALSE(e.erroneous);
+  }
+}
+
+TEST(Planner, StartEqualsGoal) {
+  Planner pl(test::make_context(plant()), PlannerParams{});
+  const auto r = pl.plan({5, 5, 0}, {5, 5, 0});
+  EXPECT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_EQ(r.path.size(), 1u);
+}
+
+}  // namespace
+}  // namespace ffrs

@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.16)
+project(ffrs_io VERSION 0.1.0 LANGUAGES CXX)
+
+# File formats of the ffrs benchmark: map_server maps, problems, path CSVs and SVG plots.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(CTest)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(ffrs_core REQUIRED)
+find_package(yaml-cpp REQUIRED)
+# yaml-cpp >= 0.8 exports yaml-cpp::yaml-cpp; 0.7 (Debian 12) exports plain `yaml-cpp`.
+if(TARGET yaml-cpp::yaml-cpp)
+  set(FFRS_IO_YAML_TARGET yaml-cpp::yaml-cpp)
+else()
+  set(FFRS_IO_YAML_TARGET yaml-cpp)
+endif()
+
+# Warnings in one interface target, shared by every target of this package.
+add_library(ffrs_io_warnings INTERFACE)
+target_compile_options(ffrs_io_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+add_library(ffrs_io
+  src/csv_io.cpp
+  src/curvature.cpp
+  src/map_io.cpp
+  src/problem_io.cpp
+  src/svg_plot.cpp
+)
+add_library(ffrs_io::ffrs_io ALIAS ffrs_io)
+target_include_directories(ffrs_io PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+)
+target_compile_features(ffrs_io PUBLIC cxx_std_17)
+target_link_libraries(ffrs_io
+  PUBLIC ffrs_core::ffrs_core
+  PRIVATE ${FFRS_IO_YAML_TARGET} $<BUILD_INTERFACE:ffrs_io_warnings>
+)
+set_target_properties(ffrs_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---- install + exported CMake package (find_package(ffrs_io) -> ffrs_io::ffrs_io)
+install(TARGETS ffrs_io
+  EXPORT ffrs_ioTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(FFRS_IO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ffrs_io)
+install(EXPORT ffrs_ioTargets
+  NAMESPACE ffrs_io::
+  DESTINATION ${FFRS_IO_CMAKE_DIR}
+)
+configure_package_config_file(cmake/ffrs_ioConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ffrs_ioConfig.cmake
+  INSTALL_DESTINATION ${FFRS_IO_CMAKE_DIR}
+)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ffrs_ioConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion
+)
+install(FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/ffrs_ioConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/ffrs_ioConfigVersion.cmake
+  DESTINATION ${FFRS_IO_CMAKE_DIR}
+)
+install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/ffrs_io)
+
+# ---- tests
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(ffrs_io_tests
+    test/test_csv_io.cpp
+    test/test_map_io.cpp
+    test/test_problem_io.cpp
+    test/test_svg_plot.cpp
+  )
+  target_compile_definitions(ffrs_io_tests PRIVATE
+    FFRS_IO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
+    FFRS_IO_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_tmp"
+    FFRS_IO_BENCH_MAP="/work/shared/bench/public-petrochem/field.yaml"
+  )
+  target_link_libraries(ffrs_io_tests PRIVATE ffrs_io::ffrs_io GTest::gtest_main ffrs_io_warnings)
+  gtest_discover_tests(ffrs_io_tests)
+endif()

@@ -1,0 +1,2 @@
+map: small_map.yaml
+queries: bad_queries.csv

@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""End-to-end test of ffrs_plan and ffrs_bench.
+
+Runs the tools as a user would and re-checks their output files independently of the C++
+metrics code: spacing, exact ends, curvature per the bench README (turning angle over the
+preceding segment, strictly <= kappa_max), no reverse segment, file formats, exit codes.
+"""
+import argparse
+import csv
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+FAILURES = []
+
+
+def check(cond, msg):
+    if not cond:
+        FAILURES.append(msg)
+        print("FAIL:", msg)
+
+
+def run(cmd):
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
+    return p.returncode, p.stdout + p.stderr
+
+
+def check_path(pts, start, goal, kappa_max, label):
+    check(len(pts) >= 2, f"{label}: fewer than 2 points")
+    if len(pts) < 2:
+        return
+    check(math.dist(pts[0][:2], start[:2]) < 1e-3, f"{label}: does not start at the start")
+    check(math.dist(pts[-1][:2], goal[:2]) < 1e-3, f"{label}: does not end at the goal")
+    seg = [(pts[i + 1][0] - pts[i][0], pts[i + 1][1] - pts[i][1]) for i in range(len(pts) - 1)]
+    for i, (dx, dy) in enumerate(seg):
+        length = math.hypot(dx, dy)
+        check(0 < length <= 1.0 + 1e-6, f"{label}: segment {i} has length {length}")
+        yaw = pts[i][2]
+        check(dx * math.cos(yaw) + dy * math.sin(yaw) > 0, f"{label}: segment {i} is reverse")
+    for i in range(len(seg) - 1):
+        a, b = seg[i], seg[i + 1]
+        ang = math.atan2(abs(a[0] * b[1] - a[1] * b[0]), a[0] * b[0] + a[1] * b[1])
+        k = ang / math.hypot(*a)
+        check(k <= kappa_max, f"{label}: curvature {k:.5f} at point {i + 1}")
+    last = seg[-1]
+    err = abs(math.remainder(math.atan2(last[1], last[0]) - goal[2], 2 * math.pi))
+    check(math.degrees(err) < 6.0, f"{label}: goal heading error {math.degrees(err):.2f} deg")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--plan", required=True)
+    ap.add_argument("--bench", required=True)
+    ap.add_argument("--map", required=True)
+    ap.add_argument("--data", required=True)
+    ap.add_argument("--work", required=True)
+    a = ap.parse_args()
+    shutil.rmtree(a.work, ignore_errors=True)
+    os.makedirs(a.work)
+
+    # 1. ffrs_plan with its default query on the given map.
+    out = os.path.join(a.work, "plan")
+    rc, log = run([a.plan, "--map", a.map, "--out", out])
+    check(rc == 0, f"ffrs_plan default query failed: {log}")
+    if rc == 0:
+        with open(os.path.join(out, "path.csv")) as f:
+            rows = list(csv.DictReader(f))
+        pts = [(float(r["x"]), float(r["y"]), float(r["yaw"])) for r in rows]
+        check_path(pts, (20, 10, math.radians(90)), (262, 118, math.radians(-90)), 0.2, "ffrs_plan")
+        svg = open(os.path.join(out, "plan.svg")).read()
+        check(svg.startswith("<?xml") or "<svg" in svg[:200], "plan.svg is not an SVG")
+        check("0.2 limit" in svg, "plan.svg has no curvature limit line")
+
+    # 2. Bad input: goal inside a building, malformed pose, missing map.
+    rc, log = run([a.plan, "--map", a.map, "--goal", "150,75,0", "--out", out + "_bad"])
+    # (150, 75) is inside a block of the petrochem map or free: accept either a clean plan or a
+    # clean status, never a crash.
+    check(rc in (0, 1), f"ffrs_plan crashed on a goal query: rc={rc} {log}")
+    rc, log = run([a.plan, "--map", a.map, "--goal", "0.5,75,0", "--out", out + "_bad"])
+    check(rc == 1 and "goal_in_collision" in log, f"goal at the map edge not rejected: {log}")
+    rc, log = run([a.plan, "--map", a.map, "--start", "1,2", "--out", out + "_bad"])
+    check(rc == 2 and "three numbers" in log, f"malformed --start not rejected: {log}")
+    rc, log = run([a.plan, "--map", a.map, "--goal", "nan,1,0", "--out", out + "_bad"])
+    check(rc == 2 and "non-finite" in log, f"NaN goal not rejected: {log}")
+    rc, log = run([a.plan, "--map", "/nonexistent/map.yaml", "--out", out + "_bad"])
+    check(rc == 2 and "map" in log.lower(), f"missing map not reported: {log}")
+
+    # 3. ffrs_bench on 30 queries: files in the bench README format, every ok path valid.
+    bout = os.path.join(a.work, "bench")
+    rc, log = run([a.bench, "--problem", os.path.join(a.data, "problem.yaml"),
+                   "--smoother", "proposed", "--out", bout])
+    check(rc == 0, f"ffrs_bench failed: {log}")
+    check("erroneous paths" in log and "curvature variation" in log, "no Table 1 printed")
+    if rc == 0:
+        queries = {}
+        with open(os.path.join(a.data, "queries.csv")) as f:
+            for r in csv.DictReader(f):
+                queries[int(r["id"])] = r
+        with open(os.path.join(bout, "summary.csv")) as f:
+            summary = list(csv.DictReader(f))
+        check(len(summary) == len(queries), "summary.csv misses queries")
+        check(all(s["status"] in ("ok", "no_path", "error") for s in summary), "bad status")
+        paths = {}
+        with open(os.path.join(bout, "paths.csv")) as f:
+            for r in csv.DictReader(f):
+                paths.setdefault(int(r["id"]), []).append(
+                    (int(r["seq"]), float(r["x"]), float(r["y"]), float(r["yaw"])))
+        ok = [int(s["id"]) for s in summary if s["status"] == "ok"]
+        check(len(ok) >= 25, f"only {len(ok)} of 30 queries solved")
+        check(set(ok) == set(paths), "paths.csv ids differ from ok queries")
+        for qid in ok:
+            q = queries[qid]
+            pts = [p[1:] for p in sorted(paths[qid])]
+            check([p[0] for p in sorted(paths[qid])] == list(range(len(pts))), f"seq of {qid}")
+            check_path(pts, (float(q["sx"]), float(q["sy"]), float(q["syaw"])),
+                       (float(q["gx"]), float(q["gy"]), float(q["gyaw"])), 0.2, f"query {qid}")
+        for s in summary:
+            if s["status"] != "ok":
+                check(s["reason"].strip() != "", f"query {s['id']} failed without a reason")
+
+    if FAILURES:
+        print(f"{len(FAILURES)} failures")
+        return 1
+    print("all CLI checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

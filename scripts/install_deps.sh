@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the Debian packages ffrs needs to build, test and run its demo. Idempotent: installs
+# only what is missing (after apt-get update). Debian 12 (bookworm).
+set -euo pipefail
+PKGS=(
+  build-essential cmake g++ python3
+  colcon python3-colcon-cmake python3-colcon-test-result
+  libyaml-cpp-dev libcli11-dev googletest libgtest-dev
+  librsvg2-bin   # PNG pictures (rsvg-convert); SVG is always written
+)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#PKGS[@]} packages present"
+  exit 0
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install_deps: installing ${missing[*]}"
+$SUDO apt-get update
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"

@@ -106,6 +106,7 @@ struct HybridAStar::Impl {
   double check_step;
   ObstacleHeuristic h2d;
   std::vector<Primitive> prims;
+  std::vector<ArcSegment> check_prims;  // finer primitives of the enclosure check
   std::vector<Node> nodes;
   std::vector<OpenItem> open;
   BinTable bins;
@@ -148,6 +149,23 @@ struct HybridAStar::Impl {
       pr.end_dyaw = pr.kappa * p.step;
       prims.push_back(std::move(pr));
     }
+    // The enclosure check must not call a reachable goal enclosed: it uses three times the
+    // curvature levels and bins of half the size and heading; its step stays 1.5 bin diagonals
+    // long so that every primitive leaves its bin.
+    const int levels = 3 * p.curvature_steps;
+    const double check_len = std::max(p.step / 1.5, 1.5 * 0.70710678 * p.xy_resolution);
+    for (int k2 = -levels; k2 <= levels; ++k2)
+      check_prims.push_back({kappa * k2 / levels, check_len});
+  }
+
+  std::uint64_t check_bin_of(double x, double y, double yaw) const {
+    const double r = 0.5 * p.xy_resolution;
+    const int hb = 2 * p.heading_bins;
+    const std::uint64_t bx = static_cast<std::uint64_t>(std::floor((x - origin_x) / r) + 1);
+    const std::uint64_t by = static_cast<std::uint64_t>(std::floor((y - origin_y) / r) + 1);
+    int bt = static_cast<int>(std::floor(mod2pi(yaw) / kTwoPi * hb + 0.5));
+    if (bt >= hb) bt -= hb;
+    return (static_cast<std::uint64_t>(bt) * (2 * bins_y + 4) + by) * (2 * bins_x + 4) + bx;
   }
 
   std::uint64_t bin_of(double x, double y, double yaw) const {
@@ -200,11 +218,12 @@ struct HybridAStar::Impl {
   // Backward reachability from the goal with reversed primitives. Returns true when the set of
   // bins from which the goal can be reached is exhausted within the budget without containing
   // the start bin, i.e. the goal is enclosed.
-  bool goal_enclosed(const Pose2D& goal, std::uint64_t start_bin, std::size_t* visited) {
+  bool goal_enclosed(const Pose2D& goal, const Pose2D& start, std::size_t* visited) {
     back_bins.clear();
     back_queue.clear();
     back_queue.push_back(goal);
-    back_bins.at(bin_of(goal.x, goal.y, goal.yaw)) = 0;
+    back_bins.at(check_bin_of(goal.x, goal.y, goal.yaw)) = 0;
+    const std::uint64_t start_bin = check_bin_of(start.x, start.y, start.yaw);
     std::size_t head = 0;
     while (head < back_queue.size()) {
       if (back_bins.size() > static_cast<std::size_t>(p.enclosure_budget)) {
@@ -212,10 +231,10 @@ struct HybridAStar::Impl {
         return false;
       }
       const Pose2D q = back_queue[head++];
-      for (const Primitive& pr : prims) {
+      for (const ArcSegment& pr : check_prims) {
         // Driving the primitive backwards: a predecessor state that reaches q going forward.
         const Pose2D r = propagate(q, pr.kappa, -pr.length);
-        const std::uint64_t b = bin_of(r.x, r.y, r.yaw);
+        const std::uint64_t b = check_bin_of(r.x, r.y, r.yaw);
         if (back_bins.find(b) >= 0) continue;
         bool free = true;
         const int n = std::max(1, static_cast<int>(std::ceil(pr.length / check_step)));
@@ -279,7 +298,7 @@ struct HybridAStar::Impl {
       if (!enclosure_checked && res.expansions > static_cast<std::size_t>(p.enclosure_check_after)) {
         enclosure_checked = true;
         std::size_t visited = 0;
-        if (goal_enclosed(goal, start_bin, &visited)) {
+        if (goal_enclosed(goal, start, &visited)) {
           res.status = SearchStatus::kNoPath;
           res.reason = "the goal pose can only be reached from an enclosed area (" +
                        std::to_string(visited) + " states) that does not contain the start";

@@ -30,14 +30,14 @@ struct SearchParams {
   double step = 1.6;              ///< [m] arc length of a motion primitive
   int curvature_steps = 2;        ///< curvature levels per side: kappa * k / n, k = 1..n
   double curve_penalty = 0.05;    ///< extra cost per metre driven at full curvature, fraction
-  double switch_penalty = 0.5;    ///< [m] cost of a full change of curvature between primitives
+  double switch_penalty = 2.0;    ///< [m] cost of a full change of curvature between primitives
   double heuristic_weight = 1.2;  ///< >= 1: offsets the steering penalties, speeds the search
   double analytic_every = 20.0;   ///< [m] a Dubins shot every ceil(h / analytic_every) pops
   int max_expansions = 500000;    ///< expansion budget
   double time_budget = 1.5;       ///< [s] wall-clock budget of one search
   /// Expansions after which the planner checks whether the goal is enclosed (0 = never).
   int enclosure_check_after = 2000;
-  int enclosure_budget = 3000;    ///< bins the backward enclosure check may visit
+  int enclosure_budget = 5000;    ///< bins the backward enclosure check may visit
 };
 
 /// @brief Outcome of one search.

@@ -54,7 +54,7 @@ struct PlannerParams {
   /// search curvature (1 - tight_kappa_margin) * kappa_max and no lead segments.
   bool tight_retry = true;
   double tight_kappa_margin = 0.01;
-  double tight_margin = 0.07;  ///< [m]
+  double tight_margin = 0.1;   ///< [m]
   double tight_step = 1.0;     ///< [m]
   /// Return a fallback (earlier iterate, unsmoothed path) when the smoothed path fails
   /// validation. Off only to reproduce the paper's "original" numbers: the smoothed path is then

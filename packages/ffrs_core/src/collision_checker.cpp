@@ -22,9 +22,11 @@ bool CollisionChecker::pose_free(const Pose2D& pose) const {
 }
 
 bool CollisionChecker::pose_free(double x, double y, double yaw) const {
+  return pose_free_cs(x, y, std::cos(yaw), std::sin(yaw));
+}
+
+bool CollisionChecker::pose_free_cs(double x, double y, double c, double s) const {
   const GridMap& g = map_->grid;
-  const double c = std::cos(yaw);
-  const double s = std::sin(yaw);
   const double cx = x + center_off_ * c;
   const double cy = y + center_off_ * s;
   const double res = g.resolution();
@@ -35,9 +37,11 @@ bool CollisionChecker::pose_free(double x, double y, double yaw) const {
   // cell centre, minus the offset of the point from that centre, minus the half diagonal of a
   // blocked square. The virtual border ring makes this cover leaving the map too.
   const Point2 cc = g.cell_center(ci, cj);
-  const double lb = map_->distance.distance(ci, cj) - std::hypot(cx - cc.x, cy - cc.y) -
-                    0.70710678118654752 * res;
-  if (lb > circ_r_) return true;
+  const double room = map_->distance.distance(ci, cj) - 0.70710678118654752 * res - circ_r_;
+  if (room > 0.0) {
+    const double ox = cx - cc.x, oy = cy - cc.y;
+    if (ox * ox + oy * oy < room * room) return true;
+  }
   return exact_free(cx, cy, c, s);
 }
 

@@ -171,8 +171,10 @@ struct HybridAStar::Impl {
   std::uint64_t bin_of(double x, double y, double yaw) const {
     const int bx = static_cast<int>(std::floor((x - origin_x) / p.xy_resolution));
     const int by = static_cast<int>(std::floor((y - origin_y) / p.xy_resolution));
-    int bt = static_cast<int>(std::floor(mod2pi(yaw) / kTwoPi * p.heading_bins + 0.5));
+    // yaw is in (-pi, pi] (normalised by the callers): no fmod here.
+    int bt = static_cast<int>(std::floor((yaw < 0 ? yaw + kTwoPi : yaw) / kTwoPi * p.heading_bins + 0.5));
     if (bt >= p.heading_bins) bt -= p.heading_bins;
+    if (bt < 0) bt += p.heading_bins;
     return (static_cast<std::uint64_t>(bt) * bins_y + static_cast<std::uint64_t>(by)) * bins_x +
            static_cast<std::uint64_t>(bx);
   }
@@ -185,7 +187,7 @@ struct HybridAStar::Impl {
       const double y = n.y + s * smp.dx + c * smp.dy;
       const double yc = c * smp.cos_dyaw - s * smp.sin_dyaw;
       const double ys = s * smp.cos_dyaw + c * smp.sin_dyaw;
-      if (!checker->pose_free(x, y, std::atan2(ys, yc))) return false;
+      if (!checker->pose_free_cs(x, y, yc, ys)) return false;
     }
     return true;
   }
@@ -253,8 +255,9 @@ struct HybridAStar::Impl {
     return true;
   }
 
-  SearchResult run(const Pose2D& start, const Pose2D& goal,
-                   std::chrono::steady_clock::time_point deadline) {
+  SearchResult run(Pose2D start, Pose2D goal, std::chrono::steady_clock::time_point deadline) {
+    start.yaw = normalize_angle(start.yaw);
+    goal.yaw = normalize_angle(goal.yaw);
     SearchResult res;
     nodes.clear();
     open.clear();
@@ -273,6 +276,7 @@ struct HybridAStar::Impl {
     bins.at(start_bin) = 0;
     open.push_back({p.heuristic_weight * h0, h0, 0});
     bool enclosure_checked = p.enclosure_check_after <= 0;
+    double weight = p.heuristic_weight;
     int since_shot = 0;
 
     while (!open.empty()) {
@@ -306,6 +310,13 @@ struct HybridAStar::Impl {
         }
       }
 
+      if (p.escalate_every > 0 && res.expansions % p.escalate_every == 0 &&
+          weight < p.max_heuristic_weight) {
+        weight = std::min(p.max_heuristic_weight, weight * p.escalate_factor);
+        for (OpenItem& o : open) o.f = nodes[o.node].g + weight * o.h;
+        std::make_heap(open.begin(), open.end());
+      }
+
       // Analytic expansion, more often near the goal.
       const int interval = std::max(1, static_cast<int>(std::ceil(item.h / p.analytic_every)));
       if (++since_shot >= interval) {
@@ -337,7 +348,9 @@ struct HybridAStar::Impl {
         const double c = std::cos(base.yaw), s = std::sin(base.yaw);
         const double nx = base.x + c * pr.end_dx - s * pr.end_dy;
         const double ny = base.y + s * pr.end_dx + c * pr.end_dy;
-        const double nyaw = normalize_angle(base.yaw + pr.end_dyaw);
+        double nyaw = base.yaw + pr.end_dyaw;  // |end_dyaw| < pi: one wrap suffices
+        if (nyaw > kPi) nyaw -= kTwoPi;
+        if (nyaw <= -kPi) nyaw += kTwoPi;
         const std::uint64_t b = bin_of(nx, ny, nyaw);
         const std::int32_t existing = bins.find(b);
         double g = base.g + pr.cost;
@@ -353,7 +366,7 @@ struct HybridAStar::Impl {
         nodes.push_back({nx, ny, nyaw, g, item.node, static_cast<float>(pr.kappa),
                          static_cast<float>(pr.length), b, false});
         bins.at(b) = idx;
-        open.push_back({g + p.heuristic_weight * h, h, idx});
+        open.push_back({g + weight * h, h, idx});
         std::push_heap(open.begin(), open.end());
       }
     }

@@ -46,6 +46,10 @@ bool validate(const PlannerParams& p, std::string* error) {
   if (!(s.curve_penalty >= 0 && s.curve_penalty <= 10)) return fail("search.curve_penalty must be in [0, 10]");
   if (!(s.switch_penalty >= 0 && s.switch_penalty <= 100)) return fail("search.switch_penalty must be in [0, 100] m");
   if (!(s.heuristic_weight >= 1 && s.heuristic_weight <= 10)) return fail("search.heuristic_weight must be in [1, 10]");
+  if (s.escalate_every < 0) return fail("search.escalate_every must be >= 0");
+  if (!(s.escalate_factor >= 1 && s.escalate_factor <= 10)) return fail("search.escalate_factor must be in [1, 10]");
+  if (!(s.max_heuristic_weight >= s.heuristic_weight && s.max_heuristic_weight <= 20))
+    return fail("search.max_heuristic_weight must be in [heuristic_weight, 20]");
   if (!(s.analytic_every > 0)) return fail("search.analytic_every must be positive");
   if (s.max_expansions < 1) return fail("search.max_expansions must be positive");
   if (!(s.time_budget > 0 && s.time_budget <= 3600)) return fail("search.time_budget must be in (0, 3600] s");

@@ -37,6 +37,8 @@ class CollisionChecker {
   /// True when the inflated footprint at `pose` overlaps no blocked cell and stays in the map.
   bool pose_free(const Pose2D& pose) const;
   bool pose_free(double x, double y, double yaw) const;
+  /// Same with the heading given as its cosine and sine (saves the trigonometry in hot loops).
+  bool pose_free_cs(double x, double y, double cos_yaw, double sin_yaw) const;
 
   /// Poses every `step` [m] (and both ends) along the straight segment a->b, each with the
   /// segment's heading; true when all are free. This is the bench README's collision metric.

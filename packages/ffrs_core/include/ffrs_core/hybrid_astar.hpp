@@ -31,7 +31,13 @@ struct SearchParams {
   int curvature_steps = 2;        ///< curvature levels per side: kappa * k / n, k = 1..n
   double curve_penalty = 0.05;    ///< extra cost per metre driven at full curvature, fraction
   double switch_penalty = 2.0;    ///< [m] cost of a full change of curvature between primitives
-  double heuristic_weight = 1.2;  ///< >= 1: offsets the steering penalties, speeds the search
+  double heuristic_weight = 1.1;  ///< >= 1: offsets the steering penalties, speeds the search
+  /// Every `escalate_every` expansions without a solution the heuristic weight is multiplied by
+  /// `escalate_factor` (up to `max_heuristic_weight`): hard queries turn greedy instead of
+  /// flooding the map; easy ones are unaffected (0 = never).
+  int escalate_every = 10000;
+  double escalate_factor = 1.5;
+  double max_heuristic_weight = 4.0;
   double analytic_every = 20.0;   ///< [m] a Dubins shot every ceil(h / analytic_every) pops
   int max_expansions = 500000;    ///< expansion budget
   double time_budget = 1.5;       ///< [s] wall-clock budget of one search

@@ -107,6 +107,8 @@ struct HybridAStar::Impl {
   ObstacleHeuristic h2d;
   std::vector<Primitive> prims;
   std::vector<ArcSegment> check_prims;  // finer primitives of the enclosure check
+  std::shared_ptr<const CollisionChecker> enc_checker;  // enclosure check model
+  double enc_step = 0.1;
   std::vector<Node> nodes;
   std::vector<OpenItem> open;
   BinTable bins;
@@ -152,10 +154,16 @@ struct HybridAStar::Impl {
     // The enclosure check must not call a reachable goal enclosed: it uses three times the
     // curvature levels and bins of half the size and heading; its step stays 1.5 bin diagonals
     // long so that every primitive leaves its bin.
+    set_enclosure(checker, kappa, check_step);
+  }
+
+  void set_enclosure(std::shared_ptr<const CollisionChecker> c, double k, double step) {
+    enc_checker = std::move(c);
+    enc_step = step;
+    check_prims.clear();
     const int levels = 3 * p.curvature_steps;
     const double check_len = std::max(p.step / 1.5, 1.5 * 0.70710678 * p.xy_resolution);
-    for (int k2 = -levels; k2 <= levels; ++k2)
-      check_prims.push_back({kappa * k2 / levels, check_len});
+    for (int k2 = -levels; k2 <= levels; ++k2) check_prims.push_back({k * k2 / levels, check_len});
   }
 
   std::uint64_t check_bin_of(double x, double y, double yaw) const {
@@ -220,7 +228,12 @@ struct HybridAStar::Impl {
   // Backward reachability from the goal with reversed primitives. Returns true when the set of
   // bins from which the goal can be reached is exhausted within the budget without containing
   // the start bin, i.e. the goal is enclosed.
-  bool goal_enclosed(const Pose2D& goal, const Pose2D& start, std::size_t* visited) {
+  // Reachability from `from` with the enclosure model: backwards (states that reach `from`
+  // driving forward) or forwards. True when that set is exhausted within the budget without
+  // meeting `other`'s bin, i.e. `from` is enclosed.
+  bool enclosed(const Pose2D& from, const Pose2D& other, bool backwards, std::size_t* visited) {
+    const double dir = backwards ? -1.0 : 1.0;
+    const Pose2D goal = from, start = other;
     back_bins.clear();
     back_queue.clear();
     back_queue.push_back(goal);
@@ -235,13 +248,13 @@ struct HybridAStar::Impl {
       const Pose2D q = back_queue[head++];
       for (const ArcSegment& pr : check_prims) {
         // Driving the primitive backwards: a predecessor state that reaches q going forward.
-        const Pose2D r = propagate(q, pr.kappa, -pr.length);
+        const Pose2D r = propagate(q, pr.kappa, dir * pr.length);
         const std::uint64_t b = check_bin_of(r.x, r.y, r.yaw);
         if (back_bins.find(b) >= 0) continue;
         bool free = true;
-        const int n = std::max(1, static_cast<int>(std::ceil(pr.length / check_step)));
+        const int n = std::max(1, static_cast<int>(std::ceil(pr.length / enc_step)));
         for (int k = 1; k <= n && free; ++k)
-          free = checker->pose_free(propagate(q, pr.kappa, -pr.length * k / n));
+          free = enc_checker->pose_free(propagate(q, pr.kappa, dir * pr.length * k / n));
         if (!free) continue;
         if (b == start_bin) {
           *visited = back_bins.size();
@@ -302,10 +315,16 @@ struct HybridAStar::Impl {
       if (!enclosure_checked && res.expansions > static_cast<std::size_t>(p.enclosure_check_after)) {
         enclosure_checked = true;
         std::size_t visited = 0;
-        if (goal_enclosed(goal, start, &visited)) {
+        if (enclosed(goal, start, true, &visited)) {
           res.status = SearchStatus::kNoPath;
           res.reason = "the goal pose can only be reached from an enclosed area (" +
                        std::to_string(visited) + " states) that does not contain the start";
+          break;
+        }
+        if (enclosed(start, goal, false, &visited)) {
+          res.status = SearchStatus::kNoPath;
+          res.reason = "from the start pose only an enclosed area (" + std::to_string(visited) +
+                       " states) can be reached, without the goal";
           break;
         }
       }
@@ -386,6 +405,11 @@ HybridAStar::HybridAStar(std::shared_ptr<const MapContext> map,
                                    heuristic_clearance)) {}
 
 HybridAStar::~HybridAStar() = default;
+
+void HybridAStar::set_enclosure_model(std::shared_ptr<const CollisionChecker> checker,
+                                      double kappa, double check_step) {
+  impl_->set_enclosure(std::move(checker), kappa, check_step);
+}
 
 SearchResult HybridAStar::search(const Pose2D& start, const Pose2D& goal,
                                  std::chrono::steady_clock::time_point deadline) {

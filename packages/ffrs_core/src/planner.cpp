@@ -117,6 +117,9 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
     const double ktight = (1.0 - params_.tight_kappa_margin) * kmax;
     tight_search_ = std::make_unique<HybridAStar>(map_, tight_checker_, tp, ktight,
                                                   check_step_for(params_.tight_margin), clearance);
+    // The retry's verdict "goal enclosed" must hold for every path validation would accept:
+    // exact footprint (validation margin), the robot's own maximum curvature.
+    tight_search_->set_enclosure_model(validation_checker_, kmax, 0.05);
   }
   SmootherParams sp = params_.smoother;
   sp.kappa_max = (1.0 - params_.smoother_kappa_margin) * kmax;

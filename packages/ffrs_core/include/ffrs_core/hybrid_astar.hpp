@@ -71,6 +71,12 @@ class HybridAStar {
               const SearchParams& params, double kappa, double check_step, double heuristic_clearance);
   ~HybridAStar();
   HybridAStar(const HybridAStar&) = delete;
+
+  /// Makes the enclosure check use its own checker, curvature [1/m] and check spacing [m]
+  /// (e.g. the exact footprint and the robot's maximum curvature, so that "enclosed" holds for
+  /// every path the validation would accept, not only for the search's inflated footprint).
+  void set_enclosure_model(std::shared_ptr<const CollisionChecker> checker, double kappa,
+                           double check_step);
   HybridAStar& operator=(const HybridAStar&) = delete;
 
   /// Searches from `start` to the exact `goal`; both must already be collision-free.

@@ -8,6 +8,47 @@ namespace ffrs {
 
 MapContext::MapContext(GridMap map) : grid(std::move(map)), distance(grid) {}
 
+std::shared_ptr<const Traversability> MapContext::traversability(double clearance) const {
+  std::lock_guard<std::mutex> lk(mu_);
+  auto it = trav_.find(clearance);
+  if (it != trav_.end()) return it->second;
+  auto t = std::make_shared<Traversability>();
+  t->clearance = clearance;
+  const int w = grid.width(), h = grid.height();
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  t->pass.resize(n);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      t->pass[grid.index(i, j)] = !grid.blocked(i, j) && distance.distance(i, j) >= clearance;
+  t->component.assign(n, -1);
+  std::vector<std::int32_t> queue;
+  std::int32_t next_id = 0;
+  static constexpr int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDj[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (!t->pass[seed] || t->component[seed] >= 0) continue;
+    queue.clear();
+    queue.push_back(static_cast<std::int32_t>(seed));
+    t->component[seed] = next_id;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const int idx = queue[head];
+      const int i = idx % w, j = idx / w;
+      for (int k = 0; k < 8; ++k) {
+        const int ni = i + kDi[k], nj = j + kDj[k];
+        if (ni < 0 || nj < 0 || ni >= w || nj >= h) continue;
+        const int nidx = nj * w + ni;
+        if (!t->pass[nidx] || t->component[nidx] >= 0) continue;
+        if (k >= 4 && (!t->pass[j * w + ni] || !t->pass[nj * w + i])) continue;
+        t->component[nidx] = next_id;
+        queue.push_back(nidx);
+      }
+    }
+    ++next_id;
+  }
+  trav_[clearance] = t;
+  return t;
+}
+
 CollisionChecker::CollisionChecker(std::shared_ptr<const MapContext> map,
                                    const Footprint& footprint, double margin)
     : map_(std::move(map)), footprint_(footprint), margin_(std::max(0.0, margin)) {

@@ -67,8 +67,8 @@ struct Node {
   double x, y, yaw;
   double g;
   std::int32_t parent;
-  float kappa;  // curvature of the primitive that led here
-  float length;
+  double kappa;  // curvature of the primitive that led here
+  double length;
   std::uint64_t bin;
   bool closed;
 };
@@ -104,7 +104,8 @@ struct HybridAStar::Impl {
   double kappa;
   double radius;
   double check_step;
-  ObstacleHeuristic h2d;
+  std::shared_ptr<ObstacleHeuristic> heur;
+  ObstacleHeuristic& h2d;
   std::vector<Primitive> prims;
   std::vector<ArcSegment> check_prims;  // finer primitives of the enclosure check
   std::shared_ptr<const CollisionChecker> enc_checker;  // enclosure check model
@@ -118,14 +119,15 @@ struct HybridAStar::Impl {
   double origin_x, origin_y;
 
   Impl(std::shared_ptr<const MapContext> m, std::shared_ptr<const CollisionChecker> c,
-       const SearchParams& params, double k, double cs, double clearance)
+       const SearchParams& params, double k, double cs, std::shared_ptr<ObstacleHeuristic> hh)
       : map(std::move(m)),
         checker(std::move(c)),
         p(params),
         kappa(k),
         radius(1.0 / k),
         check_step(cs),
-        h2d(map, clearance) {
+        heur(std::move(hh)),
+        h2d(*heur) {
     p.heading_bins = std::max(8, p.heading_bins);
     p.curvature_steps = std::max(1, p.curvature_steps);
     p.xy_resolution = std::max(1e-3, p.xy_resolution);
@@ -276,6 +278,12 @@ struct HybridAStar::Impl {
     open.clear();
     bins.clear();
     h2d.reset({goal.x, goal.y}, {start.x, start.y});
+    if (!h2d.connected(start.x, start.y, goal.x, goal.y)) {
+      res.status = SearchStatus::kNoPath;
+      res.reason = "start and goal lie in different free areas of the map (no corridor wide "
+                   "enough for the robot connects them)";
+      return res;
+    }
 
     const double h0 = heuristic(start.x, start.y, start.yaw, goal);
     if (!std::isfinite(h0)) {
@@ -285,7 +293,7 @@ struct HybridAStar::Impl {
       return res;
     }
     const std::uint64_t start_bin = bin_of(start.x, start.y, start.yaw);
-    nodes.push_back({start.x, start.y, start.yaw, 0.0, -1, 0.0f, 0.0f, start_bin, false});
+    nodes.push_back({start.x, start.y, start.yaw, 0.0, -1, 0.0, 0.0, start_bin, false});
     bins.at(start_bin) = 0;
     open.push_back({p.heuristic_weight * h0, h0, 0});
     bool enclosure_checked = p.enclosure_check_after <= 0;
@@ -382,8 +390,7 @@ struct HybridAStar::Impl {
         const double h = heuristic(nx, ny, nyaw, goal);
         if (!std::isfinite(h)) continue;
         const std::int32_t idx = static_cast<std::int32_t>(nodes.size());
-        nodes.push_back({nx, ny, nyaw, g, item.node, static_cast<float>(pr.kappa),
-                         static_cast<float>(pr.length), b, false});
+        nodes.push_back({nx, ny, nyaw, g, item.node, pr.kappa, pr.length, b, false});
         bins.at(b) = idx;
         open.push_back({g + weight * h, h, idx});
         std::push_heap(open.begin(), open.end());
@@ -400,9 +407,9 @@ struct HybridAStar::Impl {
 HybridAStar::HybridAStar(std::shared_ptr<const MapContext> map,
                          std::shared_ptr<const CollisionChecker> checker,
                          const SearchParams& params, double kappa, double check_step,
-                         double heuristic_clearance)
+                         std::shared_ptr<ObstacleHeuristic> heuristic)
     : impl_(std::make_unique<Impl>(std::move(map), std::move(checker), params, kappa, check_step,
-                                   heuristic_clearance)) {}
+                                   std::move(heuristic))) {}
 
 HybridAStar::~HybridAStar() = default;
 
@@ -424,6 +431,7 @@ double total_length(const std::vector<ArcSegment>& segments) {
 
 Path sample_segments(const Pose2D& start, const std::vector<ArcSegment>& segments, int n) {
   Path out;
+  if (segments.empty()) return {start};
   const double total = total_length(segments);
   n = std::max(1, n);
   out.reserve(n + 1);

@@ -15,10 +15,7 @@ ObstacleHeuristic::ObstacleHeuristic(std::shared_ptr<const MapContext> map, doub
   h_ = g.height();
   res_ = g.resolution();
   const std::size_t n = static_cast<std::size_t>(w_) * h_;
-  pass_.resize(n);
-  for (int j = 0; j < h_; ++j)
-    for (int i = 0; i < w_; ++i)
-      pass_[g.index(i, j)] = !g.blocked(i, j) && map_->distance.distance(i, j) >= clearance;
+  trav_ = map_->traversability(clearance);
   g_.resize(n);
   stamp_.assign(n, 0);
   closed_.assign(n, 0);
@@ -82,6 +79,24 @@ double ObstacleHeuristic::settle(int target) {
     if (idx == target) return gi;
   }
   return kUnreachable;
+}
+
+std::int32_t ObstacleHeuristic::component_near(double x, double y) const {
+  const GridMap& g = map_->grid;
+  const int i = g.cell_x(x), j = g.cell_y(y);
+  if (!g.in_bounds(i, j)) return -1;
+  if (traversable(j * w_ + i)) return trav_->component[j * w_ + i];
+  for (int dj = -2; dj <= 2; ++dj)
+    for (int di = -2; di <= 2; ++di)
+      if (g.in_bounds(i + di, j + dj) && traversable((j + dj) * w_ + i + di))
+        return trav_->component[(j + dj) * w_ + i + di];
+  return -1;
+}
+
+bool ObstacleHeuristic::connected(double ax, double ay, double bx, double by) const {
+  const std::int32_t a = component_near(ax, ay), b = component_near(bx, by);
+  // Cells with no traversable neighbour cannot be judged here: let the search decide.
+  return a < 0 || b < 0 || a == b;
 }
 
 double ObstacleHeuristic::cost(double x, double y) {

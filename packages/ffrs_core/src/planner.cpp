@@ -50,7 +50,10 @@ bool validate(const PlannerParams& p, std::string* error) {
   if (!(s.escalate_factor >= 1 && s.escalate_factor <= 10)) return fail("search.escalate_factor must be in [1, 10]");
   if (!(s.max_heuristic_weight >= s.heuristic_weight && s.max_heuristic_weight <= 20))
     return fail("search.max_heuristic_weight must be in [heuristic_weight, 20]");
-  if (!(s.analytic_every > 0)) return fail("search.analytic_every must be positive");
+  if (s.enclosure_check_after < 0) return fail("search.enclosure_check_after must be >= 0");
+  if (s.enclosure_budget < 1 || s.enclosure_budget > 10000000)
+    return fail("search.enclosure_budget must be in [1, 1e7]");
+  if (!(s.analytic_every >= 1e-3 && s.analytic_every <= 1e6)) return fail("search.analytic_every must be in [1e-3, 1e6] m");
   if (s.max_expansions < 1) return fail("search.max_expansions must be positive");
   if (!(s.time_budget > 0 && s.time_budget <= 3600)) return fail("search.time_budget must be in (0, 3600] s");
   const SmootherParams& m = p.smoother;
@@ -60,6 +63,7 @@ bool validate(const PlannerParams& p, std::string* error) {
   if (!(m.d_max >= 0 && m.d_max <= 100)) return fail("smoother.d_max must be in [0, 100] m");
   if (m.max_iterations < 0 || m.max_iterations > 100000) return fail("smoother.max_iterations must be in [0, 100000]");
   if (!(m.x_sat >= 0 && m.x_sat <= 1000)) return fail("smoother.x_sat must be in [0, 1000]");
+  if (!(m.alpha > 0 && m.alpha <= 10)) return fail("smoother.alpha must be in (0, 10]");
   if (!(m.max_step > 0 && m.max_step <= 10)) return fail("smoother.max_step must be in (0, 10] m");
   if (!(p.kappa_margin >= 0 && p.kappa_margin < 0.5)) return fail("kappa_margin must be in [0, 0.5)");
   if (!(p.smoother_kappa_margin >= 0 && p.smoother_kappa_margin < 0.5)) return fail("smoother_kappa_margin must be in [0, 0.5)");
@@ -104,9 +108,14 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
   };
   const double check_step = check_step_for(params_.collision_margin);
   // 2-D heuristic cells: the robot's half width must fit around the cell centre.
-  const double clearance = std::min(0.5 * f.width, 0.5 * map_->grid.resolution() + 0.5 * f.width);
+  // A rear-axle point with true clearance 0.5 w lies in a cell whose centre is at most
+  // 0.71 res away; the distance field counts centre to centre: 0.5 w - 0.21 res is conservative.
+  const double clearance = std::max(0.0, 0.5 * f.width - 0.21 * map_->grid.resolution());
+  // One 2-D heuristic for both searches (they never run at once): its per-cell buffers are the
+  // planner's largest allocation.
+  auto heuristic = std::make_shared<ObstacleHeuristic>(map_, clearance);
   search_ = std::make_unique<HybridAStar>(map_, search_checker_, params_.search, ksearch,
-                                          check_step, clearance);
+                                          check_step, heuristic);
   if (params_.tight_retry) {
     tight_checker_ = std::make_shared<CollisionChecker>(map_, params_.robot.footprint,
                                                         params_.tight_margin);
@@ -116,7 +125,7 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
     tp.enclosure_check_after = 1;  // the normal search already failed: check at once
     const double ktight = (1.0 - params_.tight_kappa_margin) * kmax;
     tight_search_ = std::make_unique<HybridAStar>(map_, tight_checker_, tp, ktight,
-                                                  check_step_for(params_.tight_margin), clearance);
+                                                  check_step_for(params_.tight_margin), heuristic);
     // The retry's verdict "goal enclosed" must hold for every path validation would accept:
     // exact footprint (validation margin), the robot's own maximum curvature.
     tight_search_->set_enclosure_model(validation_checker_, kmax, 0.05);
@@ -241,7 +250,9 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal) {
   if (sr.status != SearchStatus::kOk) return done(PlanStatus::kTimeout, sr.reason);
 
   ValidationParams vp;
-  vp.kappa_max = params_.robot.kappa_max;
+  // A hair below the limit, so that the 1e-6 m rounding of a written path cannot push a point
+  // over it (1e-6 m moves the curvature of 0.125 m segments by ~1e-4 1/m).
+  vp.kappa_max = params_.robot.kappa_max * (1.0 - 1e-3);
   vp.max_spacing = 1.0;
   vp.max_heading_error = params_.max_heading_error;
   auto accept = [&](Path p, PathSource src, const ValidationReport& rep) {

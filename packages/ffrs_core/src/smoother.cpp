@@ -204,18 +204,31 @@ SmootherResult Smoother::smooth(const std::vector<Point2>& input, bool keep_hist
   res.average_curvature.push_back(kbar);
   if (keep_history) res.history.push_back(x);
   res.stop = SmootherStop::kIterations;
-  if (!proposed) {
-    // Fixed-step descent with the published gradient, a fixed number of iterations.
+  if (!proposed || p_.solver == SmootherSolver::kFixedStep) {
+    // Fixed-step descent x_i -= alpha * w_i * grad_i / (w_o + w_k + w_s), the scheme of the
+    // open-source implementation the paper modified. kOriginal: published gradient, fixed count.
     const double wsum = p_.w_obstacle + p_.w_curvature + p_.w_smoothness;
     const double step = wsum > 0 ? p_.alpha / wsum : 0.0;
     for (int it = 0; it < p_.max_iterations; ++it) {
       gradient(x, &grad);
-      for (int i = 1; i < n - 1; ++i) {
-        x[i].x -= step * grad[i].x;
-        x[i].y -= step * grad[i].y;
+      for (int i = 0; i < n; ++i) trial[i] = {x[i].x - step * w[i] * grad[i].x, x[i].y - step * w[i] * grad[i].y};
+      const double kbar_new = average_curvature(trial);
+      if (proposed && p_.use_termination) {
+        if (kbar_new > kbar) {
+          res.stop = SmootherStop::kAverageCurvatureRose;
+          break;
+        }
+        const double kmax_new = kmax_of(trial);
+        if (kmax_new > p_.kappa_limit && kmax_new > kmax_prev) {
+          res.stop = SmootherStop::kCurvatureExceeded;
+          break;
+        }
+        kmax_prev = kmax_new;
       }
+      kbar = kbar_new;
+      x.swap(trial);
       ++res.iterations;
-      res.average_curvature.push_back(average_curvature(x));
+      res.average_curvature.push_back(kbar);
       if (keep_history) res.history.push_back(x);
     }
     res.points = std::move(x);

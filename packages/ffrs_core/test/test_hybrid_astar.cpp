@@ -17,7 +17,8 @@ struct Fixture {
   explicit Fixture(GridMap g, double kappa = 0.19, SearchParams sp = {}) {
     ctx = test::make_context(std::move(g));
     checker = std::make_shared<CollisionChecker>(ctx, Footprint{}, 0.1);
-    search = std::make_unique<HybridAStar>(ctx, checker, sp, kappa, 0.1, 1.0);
+    search = std::make_unique<HybridAStar>(ctx, checker, sp, kappa, 0.1,
+                                           std::make_shared<ObstacleHeuristic>(ctx, 0.8));
   }
 };
 
@@ -103,6 +104,26 @@ TEST(SampleSegments, EqualSpacingAndExactEnds) {
     const double d = std::hypot(p[i].x - p[i - 1].x, p[i].y - p[i - 1].y);
     EXPECT_NEAR(d, 9.5 / 19, 0.01);
   }
+}
+
+}  // namespace
+}  // namespace ffrs
+
+namespace ffrs {
+namespace {
+
+TEST(HybridAStar, DisconnectedAreasAreRejectedWithoutFloodingTheMap) {
+  // A 2 km x 1 km map; the start sits in a walled 30 m box. The verdict must not cost a flood
+  // of the goal's (huge) free area.
+  Fixture f(test::make_grid(2000, 1000, 1.0, {{100, 130, 100, 100}, {100, 130, 130, 130},
+                                              {100, 100, 100, 130}, {130, 130, 100, 130}}));
+  const auto t0 = Clock::now();
+  const auto r = f.search->search({115, 115, 0}, {1500, 800, 0}, Clock::now() + std::chrono::seconds(5));
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  EXPECT_EQ(r.status, SearchStatus::kNoPath);
+  EXPECT_NE(r.reason.find("different free areas"), std::string::npos) << r.reason;
+  EXPECT_LT(r.heuristic_cells, 1000u);  // no flood
+  EXPECT_LT(s, 1.0);
 }
 
 }  // namespace

@@ -93,7 +93,7 @@ bool write_paths_csv_rows(std::ostream& os, int id, const ffrs::Path& path, std:
   if (!check_finite(path, error)) return false;
   char buf[128];
   for (std::size_t k = 0; k < path.size(); ++k) {
-    std::snprintf(buf, sizeof(buf), "%d,%zu,%.4f,%.4f,%.6f\n", id, k, path[k].x, path[k].y,
+    std::snprintf(buf, sizeof(buf), "%d,%zu,%.6f,%.6f,%.9f\n", id, k, path[k].x, path[k].y,
                   path[k].yaw);
     os << buf;
   }
@@ -182,7 +182,7 @@ bool write_path_csv(std::ostream& os, const ffrs::Path& path, std::string* error
   os << "seq,x,y,yaw,kappa\n";
   char buf[128];
   for (std::size_t k = 0; k < path.size(); ++k) {
-    std::snprintf(buf, sizeof(buf), "%zu,%.4f,%.4f,%.6f,%.6f\n", k, path[k].x, path[k].y,
+    std::snprintf(buf, sizeof(buf), "%zu,%.6f,%.6f,%.9f,%.6f\n", k, path[k].x, path[k].y,
                   path[k].yaw, kappa[k]);
     os << buf;
   }

@@ -10,7 +10,10 @@
  */
 #pragma once
 
+#include <map>
 #include <memory>
+#include <mutex>
+#include <vector>
 
 #include "ffrs_core/distance_field.hpp"
 #include "ffrs_core/grid_map.hpp"
@@ -19,12 +22,28 @@
 
 namespace ffrs {
 
+/// @brief Cells whose distance-field value reaches a clearance, and their 8-connected
+/// components (diagonal steps only between two traversable orthogonal neighbours).
+struct Traversability {
+  double clearance = 0.0;                ///< [m]
+  std::vector<std::uint8_t> pass;        ///< 1 = traversable, row-major like GridMap
+  std::vector<std::int32_t> component;   ///< component id, -1 for non-traversable cells
+};
+
 /// @brief A map with its distance field, shared read-only by planners and threads.
 struct MapContext {
   /// Builds the distance field for `map`.
   explicit MapContext(GridMap map);
   GridMap grid;
   DistanceField distance;
+
+  /// Traversable cells for a clearance [m], computed once per clearance and shared
+  /// (thread-safe).
+  std::shared_ptr<const Traversability> traversability(double clearance) const;
+
+ private:
+  mutable std::mutex mu_;
+  mutable std::map<double, std::shared_ptr<const Traversability>> trav_;
 };
 
 /// @brief Exact footprint-vs-grid test with a distance-field fast path.

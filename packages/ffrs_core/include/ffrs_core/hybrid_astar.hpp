@@ -67,8 +67,10 @@ class HybridAStar {
   /// @param checker  footprint checker used for primitives and shots (margin included)
   /// @param kappa    search curvature [1/m], typically a little below the robot's maximum
   /// @param check_step  spacing [m] of collision checks along primitives and shots
+  /// @param heuristic  the 2-D heuristic; may be shared by searches that never run at once
   HybridAStar(std::shared_ptr<const MapContext> map, std::shared_ptr<const CollisionChecker> checker,
-              const SearchParams& params, double kappa, double check_step, double heuristic_clearance);
+              const SearchParams& params, double kappa, double check_step,
+              std::shared_ptr<ObstacleHeuristic> heuristic);
   ~HybridAStar();
   HybridAStar(const HybridAStar&) = delete;
 

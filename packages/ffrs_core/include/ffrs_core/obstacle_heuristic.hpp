@@ -39,16 +39,22 @@ class ObstacleHeuristic {
   /// Number of cells settled since reset() (work measure).
   std::size_t settled() const { return settled_; }
 
+  /// False when the two points lie in different traversable components (then no grid path
+  /// exists and cost() would flood the goal's component to find that out). O(1).
+  bool connected(double ax, double ay, double bx, double by) const;
+
  private:
   double settle(int idx);  // resumes the search until idx is closed
-  bool traversable(int idx) const { return pass_[idx] != 0; }
+  bool traversable(int idx) const { return trav_->pass[idx] != 0; }
+  // Component of the cell containing (x, y), or of a traversable cell within two cells; -1.
+  std::int32_t component_near(double x, double y) const;
 
   std::shared_ptr<const MapContext> map_;
+  std::shared_ptr<const Traversability> trav_;
   int w_ = 0, h_ = 0;
   double res_ = 1.0;
-  std::vector<std::uint8_t> pass_;
   std::vector<float> g_;
-  std::vector<std::uint32_t> stamp_;  // == gen_: g_ valid; == gen_ + 1 would be wrong -> use flag
+  std::vector<std::uint32_t> stamp_;  // == gen_: this goal touched the cell (g_, closed_ valid)
   std::vector<std::uint8_t> closed_;
   std::uint32_t gen_ = 0;
   struct Item {

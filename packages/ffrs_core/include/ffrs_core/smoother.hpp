@@ -38,6 +38,10 @@ enum class SmootherMode { kOriginal, kProposed };
 bool parse_smoother_mode(const std::string& s, SmootherMode* mode);
 const char* to_string(SmootherMode mode);
 
+/// @brief Descent scheme: nonlinear conjugate gradient (Polak-Ribiere+, Armijo line search,
+/// moves capped at max_step) or the fixed-step descent of the open-source implementation.
+enum class SmootherSolver { kConjugateGradient, kFixedStep };
+
 /// @brief Smoother parameters (weights are dimensionless, see eq. 1).
 struct SmootherParams {
   SmootherMode mode = SmootherMode::kProposed;
@@ -50,7 +54,9 @@ struct SmootherParams {
   int max_iterations = 100;    ///< kOriginal: fixed count; kProposed: upper bound
   double x_sat = 3.0;          ///< index at which the near-edge weight saturates (eq. 12)
   double max_step = 0.05;      ///< [m] kProposed: largest move of a point in one iteration
-  double alpha = 0.1;          ///< kOriginal: fixed step on the normalised gradient
+  double alpha = 0.1;          ///< fixed-step scheme: step on the normalised gradient
+  /// Scheme of kProposed (kOriginal always uses the fixed-step scheme).
+  SmootherSolver solver = SmootherSolver::kConjugateGradient;
   bool pin_end_tangents = true;  ///< kProposed: also keep points 1 and L-2 (exact end headings)
   bool use_termination = true;   ///< kProposed: condition (2); off only for experiments
   bool use_near_edge_weight = true;  ///< kProposed: condition (3); off only for experiments

@@ -69,8 +69,8 @@ TEST(PathsCsv, ExactFormat) {
   ASSERT_TRUE(write_paths_csv_rows(os, 13, {}, &err));
   EXPECT_EQ(os.str(),
             "id,seq,x,y,yaw\n"
-            "12,0,1.0000,2.5000,0.100000\n"
-            "12,1,1.2346,-2.0000,-3.141593\n");
+            "12,0,1.000000,2.500000,0.100000000\n"
+            "12,1,1.234560,-2.000000,-3.141592600\n");
 }
 
 TEST(PathsCsv, RejectsNonFinite) {
@@ -126,7 +126,7 @@ TEST(PathCsv, WriteAndReadBack) {
   std::string err;
   ASSERT_TRUE(write_path_csv(os, path, &err)) << err;
   const std::string text = os.str();
-  EXPECT_EQ(text.rfind("seq,x,y,yaw,kappa\n0,0.0000,0.0000,0.000000,0.000000\n", 0), 0u) << text;
+  EXPECT_EQ(text.rfind("seq,x,y,yaw,kappa\n0,0.000000,0.000000,0.000000000,0.000000\n", 0), 0u) << text;
   char kappa_text[32];
   std::snprintf(kappa_text, sizeof(kappa_text), ",%.6f\n", discrete_curvature(path)[1]);
   EXPECT_NE(text.find(kappa_text), std::string::npos) << text;
@@ -147,8 +147,8 @@ TEST(PathCsv, FileVariantsAndErrors) {
   std::string err;
   ASSERT_TRUE(write_path_csv((dir / "p.csv").string(), Path{{1, 2, 3}, {2, 2, 3}}, &err)) << err;
   EXPECT_EQ(read_file(dir / "p.csv"),
-            "seq,x,y,yaw,kappa\n0,1.0000,2.0000,3.000000,0.000000\n"
-            "1,2.0000,2.0000,3.000000,0.000000\n");
+            "seq,x,y,yaw,kappa\n0,1.000000,2.000000,3.000000000,0.000000\n"
+            "1,2.000000,2.000000,3.000000000,0.000000\n");
   auto back = read_path_csv((dir / "p.csv").string(), &err);
   ASSERT_TRUE(back) << err;
   EXPECT_EQ(back->size(), 2u);

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   std::string problem_path, out_dir, smoother = "proposed", fallback = "auto";
   int threads = 1, limit = -1;
   double time_budget = -1.0;
+  bool no_smooth = false;
   app.add_option("--problem", problem_path, "problem.yaml (bench README format)")->required();
   app.add_option("--smoother", smoother, "original | proposed")
       ->check(CLI::IsMember({"original", "proposed"}));
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output folder for paths.csv, summary.csv, metrics.json")->required();
   app.add_option("--limit", limit, "run only the first N queries");
   app.add_option("--time-budget", time_budget, "search time budget per query [s]");
+  app.add_flag("--no-smooth", no_smooth, "skip the smoother (search path, validated)");
   app.add_option("--fallback", fallback,
                  "on | off | auto: return a validated fallback when the smoothed path fails "
                  "(auto: on for proposed, off for original, to reproduce the paper)")
@@ -83,6 +85,7 @@ int main(int argc, char** argv) {
   ffrs::parse_smoother_mode(smoother, &params.smoother.mode);
   params.fallback = fallback == "on" || (fallback == "auto" && smoother == "proposed");
   if (time_budget > 0) params.search.time_budget = time_budget;
+  params.smooth = !no_smooth;
   if (!ffrs::validate(params, &err)) {
     std::cerr << "ffrs_bench: bad parameters: " << err << "\n";
     return 2;
@@ -158,7 +161,8 @@ int main(int argc, char** argv) {
   }
   const ffrs::RunSummary s = acc.summary();
   const std::string label = std::filesystem::path(problem_path).parent_path().filename().string() +
-                            " / " + smoother + (params.fallback ? "" : " (no fallback)");
+                            " / " + (no_smooth ? std::string("no smoothing") : smoother) +
+                            (params.fallback ? "" : " (no fallback)");
   std::ofstream(out_dir + "/metrics.json") << ffrs::summary_json(s, label) << "\n";
   const std::string table = ffrs::format_table1(s, label);
   std::ofstream(out_dir + "/table.txt") << table;

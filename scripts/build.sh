@@ -3,5 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export MAKEFLAGS="-j${FFRS_JOBS:-2}"
-colcon --log-base log build --base-paths packages --metas colcon.meta \
+colcon --log-base log build --base-paths packages test --metas colcon.meta \
   --parallel-workers 1 --event-handlers console_cohesion+ "$@"

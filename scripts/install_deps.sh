@@ -6,6 +6,7 @@ PKGS=(
   build-essential cmake g++ python3
   colcon python3-colcon-cmake python3-colcon-test-result
   libyaml-cpp-dev libcli11-dev googletest libgtest-dev
+  cyclonedds-dev cyclonedds-tools libfastrtps-dev libfastcdr-dev fastddsgen
   librsvg2-bin   # PNG pictures (rsvg-convert); SVG is always written
 )
 missing=()

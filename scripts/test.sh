@@ -4,6 +4,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 scripts/build.sh
-colcon --log-base log test --base-paths packages --event-handlers console_cohesion+ \
+colcon --log-base log test --base-paths packages test --event-handlers console_cohesion+ \
   --return-code-on-test-failure --ctest-args --output-on-failure
 colcon test-result --test-result-base build --verbose

@@ -270,7 +270,8 @@ struct HybridAStar::Impl {
     return true;
   }
 
-  SearchResult run(Pose2D start, Pose2D goal, std::chrono::steady_clock::time_point deadline) {
+  SearchResult run(Pose2D start, Pose2D goal, std::chrono::steady_clock::time_point deadline,
+                   const CancelFn& cancel) {
     start.yaw = normalize_angle(start.yaw);
     goal.yaw = normalize_angle(goal.yaw);
     SearchResult res;
@@ -309,11 +310,18 @@ struct HybridAStar::Impl {
       cur.closed = true;
       ++res.expansions;
 
-      if ((res.expansions & 255) == 0 && std::chrono::steady_clock::now() > deadline) {
-        res.status = SearchStatus::kTimeout;
-        res.reason = "search time budget exhausted after " + std::to_string(res.expansions) +
-                     " expansions";
-        break;
+      if ((res.expansions & 255) == 0) {
+        if (std::chrono::steady_clock::now() > deadline) {
+          res.status = SearchStatus::kTimeout;
+          res.reason = "search time budget exhausted after " + std::to_string(res.expansions) +
+                       " expansions";
+          break;
+        }
+        if (cancel && cancel()) {
+          res.status = SearchStatus::kCancelled;
+          res.reason = "cancelled after " + std::to_string(res.expansions) + " expansions";
+          break;
+        }
       }
       if (res.expansions > static_cast<std::size_t>(p.max_expansions)) {
         res.status = SearchStatus::kExpansionLimit;
@@ -419,8 +427,9 @@ void HybridAStar::set_enclosure_model(std::shared_ptr<const CollisionChecker> ch
 }
 
 SearchResult HybridAStar::search(const Pose2D& start, const Pose2D& goal,
-                                 std::chrono::steady_clock::time_point deadline) {
-  return impl_->run(start, goal, deadline);
+                                 std::chrono::steady_clock::time_point deadline,
+                                 const CancelFn& cancel) {
+  return impl_->run(start, goal, deadline, cancel);
 }
 
 double total_length(const std::vector<ArcSegment>& segments) {

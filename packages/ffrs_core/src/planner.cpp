@@ -18,6 +18,7 @@ const char* to_string(PlanStatus s) {
     case PlanStatus::kNoPath: return "no_path";
     case PlanStatus::kTimeout: return "timeout";
     case PlanStatus::kInvalidPath: return "invalid_path";
+    case PlanStatus::kCancelled: return "cancelled";
   }
   return "?";
 }
@@ -138,11 +139,12 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
 
 Planner::~Planner() = default;
 
-PlanResult Planner::plan(const Pose2D& start, const Pose2D& goal) {
+PlanResult Planner::plan(const Pose2D& start, const Pose2D& goal, const CancelFn& cancel,
+                         double time_budget) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   try {
-    r = plan_impl(start, goal);
+    r = plan_impl(start, goal, cancel, time_budget);
   } catch (const std::bad_alloc&) {
     r = PlanResult{};
     r.status = PlanStatus::kInvalidInput;
@@ -173,7 +175,7 @@ Path to_path(const std::vector<Point2>& pts, const Pose2D& start, const Pose2D& 
 
 SearchResult Planner::run_search(bool tight, const Pose2D& start, const Pose2D& goal,
                                  std::chrono::steady_clock::time_point deadline,
-                                 std::vector<ArcSegment>* segs) {
+                                 const CancelFn& cancel, std::vector<ArcSegment>* segs) {
   const CollisionChecker& checker = tight ? *tight_checker_ : *search_checker_;
   // Straight lead-in and lead-out where they fit: the first and last segments then point
   // exactly along the start and goal headings.
@@ -192,7 +194,7 @@ SearchResult Planner::run_search(bool tight, const Pose2D& start, const Pose2D& 
       lead_out = true;
     }
   }
-  SearchResult sr = (tight ? tight_search_ : search_)->search(s1, g1, deadline);
+  SearchResult sr = (tight ? tight_search_ : search_)->search(s1, g1, deadline, cancel);
   segs->clear();
   if (sr.status != SearchStatus::kOk) return sr;
   if (lead_in) segs->push_back({0.0, lead});
@@ -201,7 +203,8 @@ SearchResult Planner::run_search(bool tight, const Pose2D& start, const Pose2D& 
   return sr;
 }
 
-PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal) {
+PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const CancelFn& cancel,
+                              double time_budget) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   PlanResult r;
@@ -233,12 +236,14 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal) {
 
   const auto deadline =
       t0 + std::chrono::duration_cast<clock::duration>(
-               std::chrono::duration<double>(params_.search.time_budget));
+               std::chrono::duration<double>(
+                   time_budget > 0 && std::isfinite(time_budget) ? std::min(time_budget, 3600.0)
+                                                                 : params_.search.time_budget));
   std::vector<ArcSegment> segs;
-  SearchResult sr = run_search(false, start, goal, deadline, &segs);
+  SearchResult sr = run_search(false, start, goal, deadline, cancel, &segs);
   if (sr.status == SearchStatus::kNoPath && tight_search_ && clock::now() < deadline) {
     std::vector<ArcSegment> tight_segs;
-    SearchResult tr = run_search(true, start, goal, deadline, &tight_segs);
+    SearchResult tr = run_search(true, start, goal, deadline, cancel, &tight_segs);
     tr.expansions += sr.expansions;
     if (tr.status == SearchStatus::kNoPath) tr.reason = sr.reason + "; tight retry: " + tr.reason;
     sr = std::move(tr);
@@ -247,6 +252,7 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal) {
   r.expansions = sr.expansions;
   r.search_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
   if (sr.status == SearchStatus::kNoPath) return done(PlanStatus::kNoPath, sr.reason);
+  if (sr.status == SearchStatus::kCancelled) return done(PlanStatus::kCancelled, sr.reason);
   if (sr.status != SearchStatus::kOk) return done(PlanStatus::kTimeout, sr.reason);
 
   ValidationParams vp;

@@ -120,3 +120,21 @@ TEST(Planner, StartEqualsGoal) {
 
 }  // namespace
 }  // namespace ffrs
+
+namespace ffrs {
+namespace {
+
+TEST(Planner, CancelStopsTheSearch) {
+  // A query that needs many expansions; the cancel function fires at its first poll.
+  auto ctx = test::make_context(test::make_grid(400, 400, 1.0, {{0, 399, 0, 1}}));
+  PlannerParams p;
+  p.search.enclosure_check_after = 0;
+  Planner pl(ctx, p);
+  int polls = 0;
+  const auto r = pl.plan({200, 200, 0}, {200, 3.3, kPi / 2}, [&polls] { return ++polls >= 1; });
+  EXPECT_EQ(r.status, PlanStatus::kCancelled) << r.reason;
+  EXPECT_GE(polls, 1);
+}
+
+}  // namespace
+}  // namespace ffrs

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -47,7 +48,10 @@ struct SearchParams {
 };
 
 /// @brief Outcome of one search.
-enum class SearchStatus { kOk, kNoPath, kTimeout, kExpansionLimit };
+enum class SearchStatus { kOk, kNoPath, kTimeout, kExpansionLimit, kCancelled };
+
+/// @brief Polled every 256 expansions; returning true abandons the search (pre-emption).
+using CancelFn = std::function<bool()>;
 
 /// @brief Result: the geometric path as constant-curvature segments from the start pose.
 struct SearchResult {
@@ -83,7 +87,8 @@ class HybridAStar {
 
   /// Searches from `start` to the exact `goal`; both must already be collision-free.
   SearchResult search(const Pose2D& start, const Pose2D& goal,
-                      std::chrono::steady_clock::time_point deadline);
+                      std::chrono::steady_clock::time_point deadline,
+                      const CancelFn& cancel = {});
 
  private:
   struct Impl;

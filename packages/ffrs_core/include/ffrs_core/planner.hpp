@@ -29,6 +29,7 @@ enum class PlanStatus {
   kNoPath,            ///< search exhausted or the goal is provably unreachable
   kTimeout,           ///< time or expansion budget exhausted
   kInvalidPath,       ///< no candidate path passed validation (never returned as ok)
+  kCancelled,         ///< the caller's cancel function asked to stop (pre-emption)
 };
 const char* to_string(PlanStatus s);
 
@@ -92,17 +93,20 @@ class Planner {
   Planner& operator=(const Planner&) = delete;
 
   /// Plans from `start` to `goal` (rear-axle poses, map frame).
-  PlanResult plan(const Pose2D& start, const Pose2D& goal);
+  /// `time_budget` [s] > 0 replaces the configured search budget for this request.
+  PlanResult plan(const Pose2D& start, const Pose2D& goal, const CancelFn& cancel = {},
+                  double time_budget = 0.0);
 
   const PlannerParams& params() const { return params_; }
   /// The validation checker (exact footprint plus the validation margin).
   const CollisionChecker& validation_checker() const { return *validation_checker_; }
 
  private:
-  PlanResult plan_impl(const Pose2D& start, const Pose2D& goal);
+  PlanResult plan_impl(const Pose2D& start, const Pose2D& goal, const CancelFn& cancel,
+                       double time_budget);
   SearchResult run_search(bool tight, const Pose2D& start, const Pose2D& goal,
                           std::chrono::steady_clock::time_point deadline,
-                          std::vector<ArcSegment>* segments);
+                          const CancelFn& cancel, std::vector<ArcSegment>* segments);
 
   std::shared_ptr<const MapContext> map_;
   PlannerParams params_;

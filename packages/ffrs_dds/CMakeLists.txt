@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.16)
+project(ffrs_dds VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(CTest)
+include(GNUInstallDirs)
+find_package(ffrs_core REQUIRED)
+find_package(ffrs_io REQUIRED)
+find_package(ffrs_interfaces REQUIRED)
+find_package(CycloneDDS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+if(TARGET yaml-cpp::yaml-cpp)
+  set(FFRS_YAML yaml-cpp::yaml-cpp)
+else()
+  set(FFRS_YAML yaml-cpp)
+endif()
+
+add_library(ffrs_dds_warnings INTERFACE)
+target_compile_options(ffrs_dds_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+# The adapter library: RAII over the Cyclone C API, QoS profiles, conversions, configuration,
+# and the planner component itself.
+add_library(ffrs_dds
+  src/convert.cpp
+  src/dds.cpp
+  src/planner_config.cpp
+  src/planner_node.cpp
+)
+add_library(ffrs_dds::ffrs_dds ALIAS ffrs_dds)
+target_compile_features(ffrs_dds PUBLIC cxx_std_17)
+target_include_directories(ffrs_dds PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ffrs_dds
+  PUBLIC ffrs_core::ffrs_core ffrs_interfaces::c_types CycloneDDS::ddsc
+  PRIVATE ${FFRS_YAML} $<BUILD_INTERFACE:ffrs_dds_warnings>)
+
+foreach(tool ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench)
+  add_executable(${tool} src/${tool}.cpp)
+  target_link_libraries(${tool} PRIVATE ffrs_dds ffrs_io::ffrs_io CLI11::CLI11 ffrs_dds_warnings)
+  set_target_properties(${tool} PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
+endforeach()
+
+install(TARGETS ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ffrs_dds EXPORT ffrs_ddsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT ffrs_ddsTargets NAMESPACE ffrs_dds:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffrs_dds)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ffrs_ddsConfig.cmake
+  "include(CMakeFindDependencyMacro)\nfind_dependency(ffrs_core)\nfind_dependency(ffrs_interfaces)\n"
+  "find_dependency(CycloneDDS)\nfind_dependency(yaml-cpp)\n"
+  "include(\"\${CMAKE_CURRENT_LIST_DIR}/ffrs_ddsTargets.cmake\")\n")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ffrs_ddsConfig.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffrs_dds)
+
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(ffrs_dds_tests test/test_convert.cpp test/test_config.cpp)
+  target_compile_definitions(ffrs_dds_tests PRIVATE
+    FFRS_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/../../config/planner.yaml")
+  target_link_libraries(ffrs_dds_tests PRIVATE ffrs_dds GTest::gtest_main ffrs_dds_warnings)
+  gtest_discover_tests(ffrs_dds_tests DISCOVERY_TIMEOUT 60)
+endif()

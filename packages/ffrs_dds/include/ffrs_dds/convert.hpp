@@ -1,0 +1,54 @@
+/**
+ * @file convert.hpp
+ * @brief Conversions between the ROS 2-compatible DDS messages (generated C types) and the
+ *        planning core's types, with the input validation of every incoming message.
+ *
+ * Poses: ROS REP 103 (x forward, z up); yaw [rad] = atan2(2 (w z + x y), 1 - 2 (y^2 + z^2)).
+ * OccupancyGrid cells: row-major from the origin cell, row 0 at the origin (bottom), values
+ * -1 unknown, 0..100 occupancy [%].
+ */
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ffrs_core/grid_map.hpp"
+#include "ffrs_core/types.hpp"
+#include "geometry_msgs/msg/Pose.h"
+#include "nav_msgs/msg/OccupancyGrid.h"
+#include "nav_msgs/msg/Path.h"
+
+namespace ffrs::dds {
+
+/// @brief Limits applied to incoming maps.
+struct MapLimits {
+  std::int64_t max_cells = 50'000'000;  ///< larger maps are rejected before any allocation
+  int occupied_threshold = 65;           ///< [%] cells at or above are blocked; -1 is blocked
+};
+
+/// @brief Validates and converts an OccupancyGrid; std::nullopt with a reason on bad input
+/// (length != width x height, zero/negative/NaN resolution, absurd size, rotated origin,
+/// values outside -1..100, non-finite origin).
+std::optional<GridMap> grid_from_msg(const nav_msgs_msg_dds__OccupancyGrid_& msg,
+                                     const MapLimits& limits, std::string* error);
+
+/// @brief Builds an OccupancyGrid message over `storage` (which must outlive the message):
+/// blocked = 100, free = 0. The message does not own memory; do not free it.
+void grid_to_msg(const GridMap& grid, const std::string& frame_id,
+                 std::vector<std::int8_t>* storage, nav_msgs_msg_dds__OccupancyGrid_* msg);
+
+/// @brief Planar pose from a ROS pose; rejects non-finite values, quaternions whose norm is not
+/// 1 (+-1e-3) and rotations that are not about z.
+std::optional<Pose2D> pose_from_msg(const geometry_msgs_msg_dds__Pose_& msg, std::string* error);
+
+/// @brief ROS pose of a planar pose (z = 0, rotation about z).
+geometry_msgs_msg_dds__Pose_ pose_to_msg(const Pose2D& p);
+
+/// @brief Builds a nav_msgs Path over `storage` (must outlive the message; not owned).
+void path_to_msg(const Path& path, const char* frame_id, int32_t sec, uint32_t nanosec,
+                 std::vector<geometry_msgs_msg_dds__PoseStamped_>* storage,
+                 nav_msgs_msg_dds__Path_* msg);
+
+}  // namespace ffrs::dds

@@ -1,0 +1,98 @@
+/**
+ * @file dds.hpp
+ * @brief A thin RAII layer over the Eclipse Cyclone DDS C API and the QoS profiles of every ffrs
+ *        topic, defined in one place.
+ *
+ * Every entity-creating call is checked; a failure throws DdsError with dds_strretcode() in the
+ * message (only during set-up: the planner's loop never throws). Deleting the participant
+ * deletes its children.
+ */
+#pragma once
+
+#include <dds/dds.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace ffrs::dds {
+
+/// @brief A DDS call failed; the message names the call and Cyclone's reason.
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws DdsError when `rc` is negative; returns it otherwise.
+dds_entity_t check(dds_entity_t rc, const std::string& what);
+
+/// @brief Owns one DDS entity and deletes it (with its children) on destruction.
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t e) : e_(e) {}
+  ~Entity() { reset(); }
+  Entity(Entity&& o) noexcept : e_(o.e_) { o.e_ = 0; }
+  Entity& operator=(Entity&& o) noexcept {
+    if (this != &o) {
+      reset();
+      e_ = o.e_;
+      o.e_ = 0;
+    }
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  dds_entity_t get() const { return e_; }
+  void reset() {
+    if (e_ > 0) dds_delete(e_);
+    e_ = 0;
+  }
+
+ private:
+  dds_entity_t e_ = 0;
+};
+
+/// @brief QoS object with its deleter.
+using Qos = std::unique_ptr<dds_qos_t, void (*)(dds_qos_t*)>;
+
+/// @brief The QoS profiles of ffrs (ROS 2 compatible; see the README's topic table).
+enum class Profile {
+  kMap,       ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: late joiners receive the map
+  kPlan,      ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: a robot (re)starting gets its plan
+  kCommand,   ///< RELIABLE, VOLATILE, KEEP_LAST 1000: requests, statuses (none lost in bursts)
+  kGoal,      ///< RELIABLE, VOLATILE, KEEP_LAST 10: what rviz2 publishes goals with
+  kPose,      ///< RELIABLE, VOLATILE, KEEP_LAST 1: robot poses, latest wins
+};
+Qos make_qos(Profile p);
+
+/// @brief The ROS 2 topic name of an ffrs topic: "rt/" + prefix + name.
+std::string ros_topic(const std::string& prefix, const std::string& name);
+
+/// @brief A participant with helpers for topics, readers and writers of generated types.
+class Participant {
+ public:
+  explicit Participant(dds_domainid_t domain);
+  dds_entity_t get() const { return p_.get(); }
+
+  /// Creates (or finds) the topic and a reader / writer with the profile's QoS.
+  dds_entity_t reader(const dds_topic_descriptor_t* desc, const std::string& topic, Profile qos);
+  dds_entity_t writer(const dds_topic_descriptor_t* desc, const std::string& topic, Profile qos);
+
+ private:
+  dds_entity_t topic(const dds_topic_descriptor_t* desc, const std::string& name);
+  Entity p_;
+};
+
+/// @brief Blocks until `writer` has at least `count` matched readers or `timeout_s` passes.
+bool wait_for_readers(dds_entity_t writer, int count, double timeout_s);
+/// @brief Blocks until `reader` has at least `count` matched writers or `timeout_s` passes.
+bool wait_for_writers(dds_entity_t reader, int count, double timeout_s);
+
+/// @brief Current time as a ROS builtin_interfaces/Time pair.
+void now(int32_t* sec, uint32_t* nanosec);
+
+/// @brief Warns on stderr when CYCLONEDDS_URI is unset (tests and demos must stay on loopback).
+void warn_if_no_config(const char* program);
+
+}  // namespace ffrs::dds

@@ -1,0 +1,44 @@
+/**
+ * @file planner_config.hpp
+ * @brief Configuration of the planner component, read from YAML (yaml-cpp). Unknown keys and
+ *        out-of-range values are rejected with a message that names the key.
+ */
+#pragma once
+
+#include <string>
+
+#include "ffrs_core/planner.hpp"
+#include "ffrs_dds/convert.hpp"
+
+namespace ffrs::dds {
+
+/// @brief Which message type carries the robot's pose (the start of goal_pose requests).
+enum class PoseType { kPoseWithCovarianceStamped, kPoseStamped };
+
+/// @brief Everything the planner component needs; defaults match config/planner.yaml.
+struct PlannerNodeConfig {
+  int domain_id = 0;
+  std::string topic_prefix;  ///< inserted after "rt/" in every topic name
+  struct Topics {
+    std::string map = "map";
+    std::string goal = "goal_pose";
+    std::string robot_pose = "initialpose";
+    std::string plan_request = "ffrs/plan_request";
+    std::string plan = "plan";
+    std::string plan_status = "ffrs/plan_status";
+  } topics;
+  PoseType robot_pose_type = PoseType::kPoseWithCovarianceStamped;
+  std::string robot_id = "robot";
+  std::string frame_id = "map";  ///< poses in any other frame are rejected
+  MapLimits map_limits;
+  PlannerParams planner;
+};
+
+/// @brief Parses YAML text into `cfg` (starting from its current values).
+bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
+                          std::string* error);
+
+/// @brief Reads a YAML file; false with a message naming the file and the key on error.
+bool load_planner_config(const std::string& path, PlannerNodeConfig* cfg, std::string* error);
+
+}  // namespace ffrs::dds

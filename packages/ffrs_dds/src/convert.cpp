@@ -1,0 +1,121 @@
+#include "ffrs_dds/convert.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace ffrs::dds {
+
+std::optional<GridMap> grid_from_msg(const nav_msgs_msg_dds__OccupancyGrid_& msg,
+                                     const MapLimits& limits, std::string* error) {
+  auto fail = [&](const std::string& why) -> std::optional<GridMap> {
+    if (error) *error = why;
+    return std::nullopt;
+  };
+  const auto& info = msg.info;
+  const std::int64_t w = info.width, h = info.height;
+  if (w == 0 || h == 0) return fail("map width and height must be positive");
+  if (w > (1 << 30) || h > (1 << 30) || w * h > limits.max_cells) {
+    std::ostringstream os;
+    os << "map of " << w << " x " << h << " cells exceeds the limit of " << limits.max_cells
+       << " cells";
+    return fail(os.str());
+  }
+  if (!std::isfinite(info.resolution) || info.resolution <= 0.0f)
+    return fail("map resolution must be finite and positive (got " +
+                std::to_string(info.resolution) + ")");
+  if (static_cast<std::int64_t>(msg.data._length) != w * h) {
+    std::ostringstream os;
+    os << "map data has " << msg.data._length << " cells, width x height = " << w * h;
+    return fail(os.str());
+  }
+  if (w * h > 0 && msg.data._buffer == nullptr) return fail("map data is missing");
+  const auto& o = info.origin;
+  if (!std::isfinite(o.position.x) || !std::isfinite(o.position.y))
+    return fail("map origin is not finite");
+  std::string perr;
+  const auto origin_pose = pose_from_msg(o, &perr);
+  if (!origin_pose) return fail("map origin orientation: " + perr);
+  if (std::abs(origin_pose->yaw) > 1e-6) return fail("rotated map origins are not supported");
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(w * h));
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const int v = msg.data._buffer[k];
+    if (v < -1 || v > 100)
+      return fail("map cell " + std::to_string(k) + " has value " + std::to_string(v) +
+                  " outside -1..100");
+    cells[k] = (v < 0 || v >= limits.occupied_threshold) ? 1 : 0;
+  }
+  std::string gerr;
+  auto g = GridMap::create(static_cast<int>(w), static_cast<int>(h), info.resolution,
+                           {o.position.x, o.position.y}, std::move(cells), &gerr,
+                           limits.max_cells);
+  if (!g) return fail(gerr);
+  return g;
+}
+
+void grid_to_msg(const GridMap& grid, const std::string& frame_id,
+                 std::vector<std::int8_t>* storage, nav_msgs_msg_dds__OccupancyGrid_* msg) {
+  *msg = nav_msgs_msg_dds__OccupancyGrid_{};
+  msg->header.frame_id = const_cast<char*>(frame_id.c_str());
+  storage->resize(grid.cells().size());
+  for (std::size_t k = 0; k < storage->size(); ++k) (*storage)[k] = grid.cells()[k] ? 100 : 0;
+  msg->info.resolution = static_cast<float>(grid.resolution());
+  msg->info.width = static_cast<uint32_t>(grid.width());
+  msg->info.height = static_cast<uint32_t>(grid.height());
+  msg->info.origin = pose_to_msg({grid.origin().x, grid.origin().y, 0.0});
+  msg->data._buffer = storage->data();
+  msg->data._length = msg->data._maximum = static_cast<uint32_t>(storage->size());
+  msg->data._release = false;
+}
+
+std::optional<Pose2D> pose_from_msg(const geometry_msgs_msg_dds__Pose_& msg, std::string* error) {
+  auto fail = [&](const std::string& why) -> std::optional<Pose2D> {
+    if (error) *error = why;
+    return std::nullopt;
+  };
+  const auto& p = msg.position;
+  const auto& q = msg.orientation;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    return fail("position is not finite");
+  if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !std::isfinite(q.w))
+    return fail("orientation is not finite");
+  const double n = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  if (std::abs(n - 1.0) > 1e-3) {
+    std::ostringstream os;
+    os << "orientation quaternion is not normalised (norm " << n << ")";
+    return fail(os.str());
+  }
+  if (std::abs(q.x) > 1e-3 || std::abs(q.y) > 1e-3)
+    return fail("orientation is not a rotation about z (roll or pitch present)");
+  const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+  return Pose2D{p.x, p.y, yaw};
+}
+
+geometry_msgs_msg_dds__Pose_ pose_to_msg(const Pose2D& p) {
+  geometry_msgs_msg_dds__Pose_ m{};
+  m.position.x = p.x;
+  m.position.y = p.y;
+  m.orientation.z = std::sin(0.5 * p.yaw);
+  m.orientation.w = std::cos(0.5 * p.yaw);
+  return m;
+}
+
+void path_to_msg(const Path& path, const char* frame_id, int32_t sec, uint32_t nanosec,
+                 std::vector<geometry_msgs_msg_dds__PoseStamped_>* storage,
+                 nav_msgs_msg_dds__Path_* msg) {
+  *msg = nav_msgs_msg_dds__Path_{};
+  msg->header.frame_id = const_cast<char*>(frame_id);
+  msg->header.stamp.sec = sec;
+  msg->header.stamp.nanosec = nanosec;
+  storage->resize(path.size());
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    auto& ps = (*storage)[k];
+    ps = geometry_msgs_msg_dds__PoseStamped_{};
+    ps.header = msg->header;
+    ps.pose = pose_to_msg(path[k]);
+  }
+  msg->poses._buffer = storage->data();
+  msg->poses._length = msg->poses._maximum = static_cast<uint32_t>(storage->size());
+  msg->poses._release = false;
+}
+
+}  // namespace ffrs::dds

@@ -1,0 +1,114 @@
+#include "ffrs_dds/dds.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+namespace ffrs::dds {
+
+dds_entity_t check(dds_entity_t rc, const std::string& what) {
+  if (rc < 0) throw DdsError(what + ": " + dds_strretcode(rc));
+  return rc;
+}
+
+Qos make_qos(Profile p) {
+  Qos q(dds_create_qos(), dds_delete_qos);
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  switch (p) {
+    case Profile::kMap:
+    case Profile::kPlan:
+      dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Profile::kCommand:
+      dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1000);
+      break;
+    case Profile::kGoal:
+      dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 10);
+      break;
+    case Profile::kPose:
+      dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+  }
+  return q;
+}
+
+std::string ros_topic(const std::string& prefix, const std::string& name) {
+  return "rt/" + prefix + name;
+}
+
+Participant::Participant(dds_domainid_t domain)
+    : p_(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant")) {}
+
+dds_entity_t Participant::topic(const dds_topic_descriptor_t* desc, const std::string& name) {
+  return check(dds_create_topic(p_.get(), desc, name.c_str(), nullptr, nullptr),
+               "dds_create_topic " + name);
+}
+
+dds_entity_t Participant::reader(const dds_topic_descriptor_t* desc, const std::string& name,
+                                 Profile qos) {
+  const Qos q = make_qos(qos);
+  return check(dds_create_reader(p_.get(), topic(desc, name), q.get(), nullptr),
+               "dds_create_reader " + name);
+}
+
+dds_entity_t Participant::writer(const dds_topic_descriptor_t* desc, const std::string& name,
+                                 Profile qos) {
+  const Qos q = make_qos(qos);
+  return check(dds_create_writer(p_.get(), topic(desc, name), q.get(), nullptr),
+               "dds_create_writer " + name);
+}
+
+namespace {
+template <typename F>
+bool wait_until(F done, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+}  // namespace
+
+bool wait_for_readers(dds_entity_t writer, int count, double timeout_s) {
+  return wait_until(
+      [&] {
+        dds_publication_matched_status_t st;
+        return dds_get_publication_matched_status(writer, &st) >= 0 &&
+               static_cast<int>(st.current_count) >= count;
+      },
+      timeout_s);
+}
+
+bool wait_for_writers(dds_entity_t reader, int count, double timeout_s) {
+  return wait_until(
+      [&] {
+        dds_subscription_matched_status_t st;
+        return dds_get_subscription_matched_status(reader, &st) >= 0 &&
+               static_cast<int>(st.current_count) >= count;
+      },
+      timeout_s);
+}
+
+void now(int32_t* sec, uint32_t* nanosec) {
+  const auto t = std::chrono::system_clock::now().time_since_epoch();
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t).count();
+  *sec = static_cast<int32_t>(ns / 1000000000LL);
+  *nanosec = static_cast<uint32_t>(ns % 1000000000LL);
+}
+
+void warn_if_no_config(const char* program) {
+  if (!std::getenv("CYCLONEDDS_URI"))
+    std::fprintf(stderr,
+                 "%s: warning: CYCLONEDDS_URI is not set; DDS uses Cyclone's defaults (all "
+                 "interfaces). For loopback only: export "
+                 "CYCLONEDDS_URI=file://$PWD/config/cyclonedds-loopback.xml\n",
+                 program);
+}
+
+}  // namespace ffrs::dds

@@ -1,0 +1,217 @@
+// ffrs_goal: injects a goal or a plan request, waits for the planner's status and prints it
+// (status, reason, length, time). Exit code 0 for ok, 1 for any other status, 3 on timeout.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "ffrs_dds/convert.hpp"
+#include "ffrs_dds/dds.hpp"
+#include "ffrs_msgs/msg/PlanRequest.h"
+#include "ffrs_msgs/msg/PlanStatus.h"
+#include "geometry_msgs/msg/PoseStamped.h"
+#include "geometry_msgs/msg/PoseWithCovarianceStamped.h"
+#include "nav_msgs/msg/Path.h"
+
+namespace {
+
+bool parse_pose(const std::string& s, ffrs::Pose2D* p) {
+  double x, y, yaw;
+  char c1, c2;
+  std::istringstream is(s);
+  if (!(is >> x >> c1 >> y >> c2 >> yaw) || c1 != ',' || c2 != ',') return false;
+  *p = {x, y, yaw * ffrs::kPi / 180.0};
+  return ffrs::is_finite(*p);
+}
+
+geometry_msgs_msg_dds__PoseStamped_ stamped(const ffrs::Pose2D& p, const char* frame) {
+  geometry_msgs_msg_dds__PoseStamped_ m{};
+  m.header.frame_id = const_cast<char*>(frame);
+  ffrs::dds::now(&m.header.stamp.sec, &m.header.stamp.nanosec);
+  m.pose = ffrs::dds::pose_to_msg(p);
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ffrs_goal: send a goal to the ffrs planner and wait for its status"};
+  double x = 0, y = 0, yaw_deg = 0, timeout = 20.0, time_budget = 0.0;
+  std::string start_s, robot_pose_s, robot, prefix, id, smoother, frame = "map", path_out;
+  int domain = 0;
+  bool goal_pose = false;
+  app.add_option("--x", x, "goal x [m]")->required();
+  app.add_option("--y", y, "goal y [m]")->required();
+  app.add_option("--yaw", yaw_deg, "goal yaw [deg]")->required();
+  app.add_option("--start", start_s, "explicit start x,y,yaw_deg (else the robot's pose)");
+  app.add_option("--robot-pose", robot_pose_s,
+                 "first publish this robot pose x,y,yaw_deg on rt/initialpose");
+  app.add_option("--robot", robot, "robot id (default: the planner's robot)");
+  app.add_option("--id", id, "request id (default: generated)");
+  app.add_option("--smoother", smoother, "original | proposed (default: the planner's)");
+  app.add_option("--time-budget", time_budget, "search time budget [s] (0: the planner's)");
+  app.add_flag("--goal-pose", goal_pose, "publish on rt/goal_pose as rviz2 does");
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--prefix", prefix, "topic prefix after rt/");
+  app.add_option("--frame", frame, "frame_id of the poses");
+  app.add_option("--timeout", timeout, "seconds to wait for the status");
+  app.add_option("--path-out", path_out, "write the received path as CSV (seq,x,y,yaw)");
+  CLI11_PARSE(app, argc, argv);
+  const ffrs::Pose2D goal{x, y, yaw_deg * ffrs::kPi / 180.0};
+  ffrs::Pose2D start{}, robot_pose{};
+  if (!start_s.empty() && !parse_pose(start_s, &start)) {
+    std::fprintf(stderr, "ffrs_goal: --start '%s' is not x,y,yaw_deg\n", start_s.c_str());
+    return 2;
+  }
+  if (!robot_pose_s.empty() && !parse_pose(robot_pose_s, &robot_pose)) {
+    std::fprintf(stderr, "ffrs_goal: --robot-pose '%s' is not x,y,yaw_deg\n",
+                 robot_pose_s.c_str());
+    return 2;
+  }
+  if (goal_pose && !start_s.empty()) {
+    std::fprintf(stderr, "ffrs_goal: --goal-pose carries no start; use --robot-pose\n");
+    return 2;
+  }
+  ffrs::dds::warn_if_no_config("ffrs_goal");
+  using ffrs::dds::Profile;
+  using ffrs::dds::ros_topic;
+  try {
+    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
+    const dds_entity_t status_r = p.reader(&ffrs_msgs_msg_dds__PlanStatus__desc,
+                                           ros_topic(prefix, "ffrs/plan_status"),
+                                           Profile::kCommand);
+    const dds_entity_t path_r =
+        p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, "plan"), Profile::kPlan);
+    if (!ffrs::dds::wait_for_writers(status_r, 1, timeout)) {
+      std::printf("timeout: no planner found on %s\n",
+                  ros_topic(prefix, "ffrs/plan_status").c_str());
+      return 3;
+    }
+    if (!robot_pose_s.empty()) {
+      const dds_entity_t w = p.writer(&geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc,
+                                      ros_topic(prefix, "initialpose"), Profile::kPose);
+      if (!ffrs::dds::wait_for_readers(w, 1, timeout)) {
+        std::printf("timeout: nobody reads %s\n", ros_topic(prefix, "initialpose").c_str());
+        return 3;
+      }
+      geometry_msgs_msg_dds__PoseWithCovarianceStamped_ m{};
+      const auto ps = stamped(robot_pose, frame.c_str());
+      m.header = ps.header;
+      m.pose.pose = ps.pose;
+      ffrs::dds::check(dds_write(w, &m), "dds_write initialpose");
+      // The pose must be in the planner before the goal that depends on it.
+      ffrs::dds::check(dds_wait_for_acks(w, DDS_SECS(timeout)), "dds_wait_for_acks initialpose");
+    }
+    std::string request_id = id;
+    if (goal_pose) {
+      const dds_entity_t w = p.writer(&geometry_msgs_msg_dds__PoseStamped__desc,
+                                      ros_topic(prefix, "goal_pose"), Profile::kGoal);
+      if (!ffrs::dds::wait_for_readers(w, 1, timeout)) {
+        std::printf("timeout: nobody reads %s\n", ros_topic(prefix, "goal_pose").c_str());
+        return 3;
+      }
+      auto m = stamped(goal, frame.c_str());
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "goal_pose/%d.%09u", m.header.stamp.sec,
+                    m.header.stamp.nanosec);
+      request_id = buf;
+      ffrs::dds::check(dds_write(w, &m), "dds_write goal_pose");
+    } else {
+      const dds_entity_t w = p.writer(&ffrs_msgs_msg_dds__PlanRequest__desc,
+                                      ros_topic(prefix, "ffrs/plan_request"), Profile::kCommand);
+      if (!ffrs::dds::wait_for_readers(w, 1, timeout)) {
+        std::printf("timeout: nobody reads %s\n", ros_topic(prefix, "ffrs/plan_request").c_str());
+        return 3;
+      }
+      if (request_id.empty()) {
+        int32_t s;
+        uint32_t ns;
+        ffrs::dds::now(&s, &ns);
+        request_id = "ffrs_goal/" + std::to_string(s) + "." + std::to_string(ns);
+      }
+      ffrs_msgs_msg_dds__PlanRequest_ m{};
+      m.request_id = const_cast<char*>(request_id.c_str());
+      m.robot_id = const_cast<char*>(robot.c_str());
+      m.has_start = !start_s.empty();
+      m.start = stamped(start, frame.c_str());
+      m.goal = stamped(goal, frame.c_str());
+      m.smoother = const_cast<char*>(smoother.c_str());
+      m.time_budget = time_budget;
+      ffrs::dds::check(dds_write(w, &m), "dds_write plan_request");
+    }
+    // Wait for the status of this request.
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto end = t0 + std::chrono::duration<double>(timeout);
+    const dds_entity_t ws = ffrs::dds::check(dds_create_waitset(p.get()), "waitset");
+    const dds_entity_t rc = ffrs::dds::check(dds_create_readcondition(status_r, DDS_ANY_STATE), "rc");
+    dds_waitset_attach(ws, rc, 0);
+    while (std::chrono::steady_clock::now() < end) {
+      const double left = std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+      dds_waitset_wait(ws, nullptr, 0, DDS_SECS(std::max(0.0, left)));
+      void* samples[16] = {};
+      dds_sample_info_t infos[16];
+      const dds_return_t n = dds_take(status_r, samples, infos, 16, 16);
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        const auto* st = static_cast<const ffrs_msgs_msg_dds__PlanStatus_*>(samples[i]);
+        if (!st->request_id || request_id != st->request_id) continue;
+        const double wait_ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("request: %s\nstatus: %s\n", request_id.c_str(), st->status_name);
+        if (st->reason && st->reason[0]) std::printf("reason: %s\n", st->reason);
+        std::printf("length: %.2f m\npoints: %u\nmax curvature: %.4f 1/m\n", st->length,
+                    st->points, st->max_curvature);
+        std::printf("time: planner %.2f ms (search %.2f ms), goal to status %.2f ms\n",
+                    st->total_ms, st->search_ms, wait_ms);
+        const bool ok = st->status == 0;
+        dds_return_loan(status_r, samples, n);
+        if (ok) {
+          // The path was written just before the status; the path reader may also hold an
+          // older plan (transient local): wait for the one that ends at this goal.
+          bool got = false;
+          for (int k = 0; k < 400 && !got; ++k) {
+            void* ps[4] = {};
+            dds_sample_info_t pinfo[4];
+            const dds_return_t np = dds_take(path_r, ps, pinfo, 4, 4);
+            for (int q = 0; q < np && !got; ++q) {
+              if (!pinfo[q].valid_data) continue;
+              const auto* path = static_cast<const nav_msgs_msg_dds__Path_*>(ps[q]);
+              if (path->poses._length == 0) continue;
+              const auto& last = path->poses._buffer[path->poses._length - 1].pose.position;
+              if (std::hypot(last.x - goal.x, last.y - goal.y) > 1e-3) continue;
+              got = true;
+              std::printf("path: %u poses, ends at (%.3f, %.3f)\n", path->poses._length, last.x,
+                          last.y);
+              if (!path_out.empty()) {
+                std::ofstream f(path_out);
+                f << "seq,x,y,yaw\n";
+                for (uint32_t j = 0; j < path->poses._length; ++j) {
+                  std::string e;
+                  const auto pose = ffrs::dds::pose_from_msg(path->poses._buffer[j].pose, &e);
+                  char line[128];
+                  std::snprintf(line, sizeof line, "%u,%.6f,%.6f,%.9f\n", j,
+                                pose ? pose->x : NAN, pose ? pose->y : NAN,
+                                pose ? pose->yaw : NAN);
+                  f << line;
+                }
+              }
+            }
+            if (np > 0) dds_return_loan(path_r, ps, np);
+            if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+          }
+          if (!got) std::printf("path: not received\n");
+          return got ? 0 : 1;
+        }
+        return 1;
+      }
+      if (n > 0) dds_return_loan(status_r, samples, n);
+    }
+    std::printf("timeout: no status for request %s within %.1f s\n", request_id.c_str(), timeout);
+    return 3;
+  } catch (const ffrs::dds::DdsError& e) {
+    std::fprintf(stderr, "ffrs_goal: DDS error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,409 @@
+#include "ffrs_dds/planner_node.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "ffrs_dds/convert.hpp"
+#include "ffrs_msgs/msg/PlanRequest.h"
+#include "ffrs_msgs/msg/PlanStatus.h"
+#include "geometry_msgs/msg/PoseStamped.h"
+#include "geometry_msgs/msg/PoseWithCovarianceStamped.h"
+#include "nav_msgs/msg/OccupancyGrid.h"
+#include "nav_msgs/msg/Path.h"
+
+namespace ffrs::dds {
+
+const char* to_string(StatusCode c) {
+  switch (c) {
+    case StatusCode::kOk: return "ok";
+    case StatusCode::kInvalidInput: return "invalid_input";
+    case StatusCode::kStartOutsideMap: return "start_outside_map";
+    case StatusCode::kGoalOutsideMap: return "goal_outside_map";
+    case StatusCode::kStartInCollision: return "start_in_collision";
+    case StatusCode::kGoalInCollision: return "goal_in_collision";
+    case StatusCode::kNoPath: return "no_path";
+    case StatusCode::kTimeout: return "timeout";
+    case StatusCode::kInvalidPath: return "invalid_path";
+    case StatusCode::kSuperseded: return "superseded";
+    case StatusCode::kNoMap: return "no_map";
+    case StatusCode::kBadMap: return "bad_map";
+    case StatusCode::kAccepted: return "accepted";
+  }
+  return "?";
+}
+
+StatusCode status_code(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk: return StatusCode::kOk;
+    case PlanStatus::kInvalidInput: return StatusCode::kInvalidInput;
+    case PlanStatus::kStartOutsideMap: return StatusCode::kStartOutsideMap;
+    case PlanStatus::kGoalOutsideMap: return StatusCode::kGoalOutsideMap;
+    case PlanStatus::kStartInCollision: return StatusCode::kStartInCollision;
+    case PlanStatus::kGoalInCollision: return StatusCode::kGoalInCollision;
+    case PlanStatus::kNoPath: return StatusCode::kNoPath;
+    case PlanStatus::kTimeout: return StatusCode::kTimeout;
+    case PlanStatus::kInvalidPath: return StatusCode::kInvalidPath;
+    case PlanStatus::kCancelled: return StatusCode::kSuperseded;
+  }
+  return StatusCode::kInvalidInput;
+}
+
+namespace {
+
+// Takes every available sample of a reader, calling f(sample) for valid data. Loans the
+// samples from Cyclone and returns them.
+template <typename T, typename F>
+void take_all(dds_entity_t reader, F f) {
+  constexpr int kBatch = 64;
+  void* samples[kBatch];
+  dds_sample_info_t infos[kBatch];
+  while (true) {
+    // buf[0] == NULL asks Cyclone for a loan; a stale pointer would be taken for a caller
+    // buffer and written into: reset before every call.
+    samples[0] = nullptr;
+    const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
+    if (n <= 0) break;
+    for (int i = 0; i < n; ++i)
+      if (infos[i].valid_data) f(*static_cast<const T*>(samples[i]));
+    dds_return_loan(reader, samples, n);
+    if (n < kBatch) break;
+  }
+}
+
+bool frame_ok(const char* frame, const std::string& expected) {
+  return frame == nullptr || frame[0] == '\0' || expected == frame;
+}
+
+std::string str(const char* s) { return s ? std::string(s) : std::string(); }
+
+}  // namespace
+
+PlannerNode::PlannerNode(const PlannerNodeConfig& cfg)
+    : cfg_(cfg), participant_(static_cast<dds_domainid_t>(cfg.domain_id)) {
+  const std::string& pre = cfg_.topic_prefix;
+  map_reader_ = participant_.reader(&nav_msgs_msg_dds__OccupancyGrid__desc,
+                                    ros_topic(pre, cfg_.topics.map), Profile::kMap);
+  goal_reader_ = participant_.reader(&geometry_msgs_msg_dds__PoseStamped__desc,
+                                     ros_topic(pre, cfg_.topics.goal), Profile::kGoal);
+  pose_reader_ = participant_.reader(
+      cfg_.robot_pose_type == PoseType::kPoseStamped
+          ? &geometry_msgs_msg_dds__PoseStamped__desc
+          : &geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc,
+      ros_topic(pre, cfg_.topics.robot_pose), Profile::kPose);
+  request_reader_ = participant_.reader(&ffrs_msgs_msg_dds__PlanRequest__desc,
+                                        ros_topic(pre, cfg_.topics.plan_request),
+                                        Profile::kCommand);
+  plan_writer_ = participant_.writer(&nav_msgs_msg_dds__Path__desc,
+                                     ros_topic(pre, cfg_.topics.plan), Profile::kPlan);
+  status_writer_ = participant_.writer(&ffrs_msgs_msg_dds__PlanStatus__desc,
+                                       ros_topic(pre, cfg_.topics.plan_status),
+                                       Profile::kCommand);
+  waitset_ = check(dds_create_waitset(participant_.get()), "dds_create_waitset");
+  guard_ = check(dds_create_guardcondition(participant_.get()), "dds_create_guardcondition");
+  check(dds_waitset_attach(waitset_, guard_, 0), "attach guard");
+  const dds_entity_t readers[] = {map_reader_, goal_reader_, pose_reader_, request_reader_};
+  for (dds_entity_t r : readers) {
+    const dds_entity_t rc =
+        check(dds_create_readcondition(r, DDS_ANY_STATE), "dds_create_readcondition");
+    check(dds_waitset_attach(waitset_, rc, r), "attach read condition");
+  }
+}
+
+PlannerNode::~PlannerNode() = default;
+
+void PlannerNode::stop() { dds_set_guardcondition(guard_, true); }
+
+int PlannerNode::run() {
+  std::fprintf(stderr, "ffrs_planner: serving robot '%s' on domain %d, topics rt/%s{%s,%s,%s,%s}\n",
+               cfg_.robot_id.c_str(), cfg_.domain_id, cfg_.topic_prefix.c_str(),
+               cfg_.topics.map.c_str(), cfg_.topics.goal.c_str(), cfg_.topics.plan_request.c_str(),
+               cfg_.topics.plan.c_str());
+  while (true) {
+    dds_attach_t triggered[8];
+    const dds_return_t n = dds_waitset_wait(waitset_, triggered, 8, DDS_INFINITY);
+    if (n < 0) {
+      std::fprintf(stderr, "ffrs_planner: waitset: %s\n", dds_strretcode(n));
+      return 1;
+    }
+    bool stopping = false;
+    dds_read_guardcondition(guard_, &stopping);
+    if (stopping) break;
+    take_maps();
+    take_poses();
+    take_goals();
+    take_requests();
+    serve_pending();
+  }
+  std::fprintf(stderr, "ffrs_planner: shutting down\n");
+  return 0;
+}
+
+void PlannerNode::take_maps() {
+  take_all<nav_msgs_msg_dds__OccupancyGrid_>(map_reader_, [&](const auto& m) {
+    std::string err;
+    if (!frame_ok(m.header.frame_id, cfg_.frame_id)) {
+      publish_status("map", cfg_.robot_id, StatusCode::kBadMap,
+                     "map frame '" + str(m.header.frame_id) + "' is not '" + cfg_.frame_id + "'");
+      return;
+    }
+    auto grid = grid_from_msg(m, cfg_.map_limits, &err);
+    if (!grid) {
+      publish_status("map", cfg_.robot_id, StatusCode::kBadMap, "map rejected: " + err);
+      return;
+    }
+    map_ = std::make_shared<const MapContext>(std::move(*grid));
+    planners_.clear();
+    map_changed_ = true;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "map accepted: %d x %d cells at %.3f m", map_->grid.width(),
+                  map_->grid.height(), map_->grid.resolution());
+    publish_status("map", cfg_.robot_id, StatusCode::kAccepted, buf);
+  });
+}
+
+void PlannerNode::take_poses() {
+  auto use = [&](const std_msgs_msg_dds__Header_& h, const geometry_msgs_msg_dds__Pose_& p) {
+    std::string err;
+    if (!frame_ok(h.frame_id, cfg_.frame_id)) {
+      publish_status("pose", cfg_.robot_id, StatusCode::kInvalidInput,
+                     "robot pose in unknown frame '" + str(h.frame_id) + "'");
+      return;
+    }
+    auto pose = pose_from_msg(p, &err);
+    if (!pose) {
+      publish_status("pose", cfg_.robot_id, StatusCode::kInvalidInput, "robot pose: " + err);
+      return;
+    }
+    robot_pose_ = *pose;
+  };
+  if (cfg_.robot_pose_type == PoseType::kPoseStamped) {
+    take_all<geometry_msgs_msg_dds__PoseStamped_>(pose_reader_,
+                                                  [&](const auto& m) { use(m.header, m.pose); });
+  } else {
+    take_all<geometry_msgs_msg_dds__PoseWithCovarianceStamped_>(
+        pose_reader_, [&](const auto& m) { use(m.header, m.pose.pose); });
+  }
+}
+
+void PlannerNode::take_goals() {
+  take_all<geometry_msgs_msg_dds__PoseStamped_>(goal_reader_, [&](const auto& m) {
+    char id[64];
+    std::snprintf(id, sizeof id, "goal_pose/%d.%09u", m.header.stamp.sec, m.header.stamp.nanosec);
+    if (!frame_ok(m.header.frame_id, cfg_.frame_id)) {
+      publish_status(id, cfg_.robot_id, StatusCode::kInvalidInput,
+                     "goal in unknown frame '" + str(m.header.frame_id) + "' (expected '" +
+                         cfg_.frame_id + "')");
+      return;
+    }
+    std::string err;
+    auto goal = pose_from_msg(m.pose, &err);
+    if (!goal) {
+      publish_status(id, cfg_.robot_id, StatusCode::kInvalidInput, "goal: " + err);
+      return;
+    }
+    Request rq;
+    rq.id = id;
+    rq.robot = cfg_.robot_id;
+    rq.source = "goal_pose";
+    rq.goal = *goal;
+    pending_.push_back(rq);
+  });
+}
+
+void PlannerNode::take_requests() {
+  take_all<ffrs_msgs_msg_dds__PlanRequest_>(request_reader_, [&](const auto& m) {
+    Request rq;
+    rq.id = str(m.request_id);
+    if (rq.id.empty()) rq.id = "request/" + std::to_string(++counter_);
+    rq.robot = str(m.robot_id).empty() ? cfg_.robot_id : str(m.robot_id);
+    rq.source = "plan_request";
+    rq.smoother = str(m.smoother);
+    rq.time_budget = m.time_budget;
+    std::string err;
+    if (!frame_ok(m.goal.header.frame_id, cfg_.frame_id) ||
+        (m.has_start && !frame_ok(m.start.header.frame_id, cfg_.frame_id))) {
+      publish_status(rq.id, rq.robot, StatusCode::kInvalidInput,
+                     "pose in unknown frame (expected '" + cfg_.frame_id + "')");
+      return;
+    }
+    auto goal = pose_from_msg(m.goal.pose, &err);
+    if (!goal) {
+      publish_status(rq.id, rq.robot, StatusCode::kInvalidInput, "goal: " + err);
+      return;
+    }
+    rq.goal = *goal;
+    if (m.has_start) {
+      auto start = pose_from_msg(m.start.pose, &err);
+      if (!start) {
+        publish_status(rq.id, rq.robot, StatusCode::kInvalidInput, "start: " + err);
+        return;
+      }
+      rq.has_start = true;
+      rq.start = *start;
+    }
+    if (!std::isfinite(rq.time_budget) || rq.time_budget < 0 || rq.time_budget > 60) {
+      publish_status(rq.id, rq.robot, StatusCode::kInvalidInput,
+                     "time_budget must be in [0, 60] s (0: the configured budget)");
+      return;
+    }
+    if (!rq.smoother.empty() && rq.smoother != "original" && rq.smoother != "proposed") {
+      publish_status(rq.id, rq.robot, StatusCode::kInvalidInput,
+                     "smoother must be '', 'original' or 'proposed', got '" + rq.smoother + "'");
+      return;
+    }
+    pending_.push_back(rq);
+  });
+}
+
+void PlannerNode::serve_pending() {
+  while (!pending_.empty()) {
+    Request rq = pending_.front();
+    pending_.pop_front();
+    // A newer pending request for the same robot supersedes this one.
+    bool superseded = false;
+    for (const Request& later : pending_) superseded = superseded || later.robot == rq.robot;
+    if (superseded) {
+      publish_status(rq.id, rq.robot, StatusCode::kSuperseded,
+                     "superseded by a newer request for robot '" + rq.robot + "'");
+      continue;
+    }
+    plan_one(rq);
+  }
+}
+
+bool PlannerNode::cancel_requested(const std::string& robot) {
+  // Polled by the search: newer input for this robot, or a new map, pre-empts the plan.
+  const uint32_t not_read = DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE;
+  // Peek without taking (the samples stay for the main loop). Each call gets a fresh loan
+  // request (buf[0] == NULL).
+  auto peek = [&](dds_entity_t reader) {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info;
+    const dds_return_t n = dds_read_mask(reader, samples, &info, 1, 1, not_read);
+    if (n > 0) dds_return_loan(reader, samples, n);
+    return n > 0;
+  };
+  if (peek(map_reader_)) {
+    map_changed_ = true;
+    return true;
+  }
+  if (robot == cfg_.robot_id && peek(goal_reader_)) return true;
+  bool newer = false;
+  constexpr int kBatch = 32;
+  void* rs[kBatch] = {nullptr};
+  dds_sample_info_t infos[kBatch];
+  const dds_return_t n = dds_read_mask(request_reader_, rs, infos, kBatch, kBatch, not_read);
+  for (int i = 0; i < n; ++i) {
+    if (!infos[i].valid_data) continue;
+    const auto* m = static_cast<const ffrs_msgs_msg_dds__PlanRequest_*>(rs[i]);
+    const std::string r = str(m->robot_id).empty() ? cfg_.robot_id : str(m->robot_id);
+    newer = newer || r == robot;
+  }
+  if (n > 0) dds_return_loan(request_reader_, rs, n);
+  // The samples just read are now READ; the main loop takes every state, so none is lost.
+  return newer;
+}
+
+Planner* PlannerNode::planner_for(const std::string& smoother, std::string* err) {
+  const std::string mode = smoother.empty() ? to_string(cfg_.planner.smoother.mode) : smoother;
+  auto it = planners_.find(mode);
+  if (it != planners_.end()) return it->second.get();
+  PlannerParams p = cfg_.planner;
+  if (!parse_smoother_mode(mode, &p.smoother.mode)) {
+    *err = "unknown smoother '" + mode + "'";
+    return nullptr;
+  }
+  auto pl = std::make_unique<Planner>(map_, p);
+  Planner* raw = pl.get();
+  planners_[mode] = std::move(pl);
+  return raw;
+}
+
+void PlannerNode::plan_one(const Request& rq) {
+  if (!map_) {
+    publish_status(rq.id, rq.robot, StatusCode::kNoMap,
+                   "no map received yet on " + ros_topic(cfg_.topic_prefix, cfg_.topics.map));
+    return;
+  }
+  Pose2D start = rq.start;
+  if (!rq.has_start) {
+    if (rq.robot != cfg_.robot_id || !robot_pose_) {
+      publish_status(rq.id, rq.robot, StatusCode::kInvalidInput,
+                     "no start given and no pose received for robot '" + rq.robot + "' on " +
+                         ros_topic(cfg_.topic_prefix, cfg_.topics.robot_pose));
+      return;
+    }
+    start = *robot_pose_;
+  }
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    std::string err;
+    Planner* planner = planner_for(rq.smoother, &err);
+    if (!planner) {
+      publish_status(rq.id, rq.robot, StatusCode::kInvalidInput, err);
+      return;
+    }
+    map_changed_ = false;
+    const PlanResult r = planner->plan(
+        start, rq.goal, [this, &rq] { return cancel_requested(rq.robot); }, rq.time_budget);
+    if (r.status == PlanStatus::kCancelled && map_changed_) {
+      take_maps();  // plan again on the new map
+      if (!map_) return;
+      continue;
+    }
+    if (r.status == PlanStatus::kCancelled) {
+      publish_status(rq.id, rq.robot, StatusCode::kSuperseded,
+                     "pre-empted by a newer request for robot '" + rq.robot + "'", &r);
+      return;
+    }
+    if (r.status == PlanStatus::kOk && r.path.size() >= 2) {
+      int32_t sec;
+      uint32_t nsec;
+      now(&sec, &nsec);
+      std::vector<geometry_msgs_msg_dds__PoseStamped_> storage;
+      nav_msgs_msg_dds__Path_ msg;
+      path_to_msg(r.path, cfg_.frame_id.c_str(), sec, nsec, &storage, &msg);
+      const dds_return_t rc = dds_write(plan_writer_, &msg);
+      if (rc < 0) {
+        publish_status(rq.id, rq.robot, StatusCode::kInvalidInput,
+                       std::string("writing the path failed: ") + dds_strretcode(rc), &r);
+        return;
+      }
+    }
+    publish_status(rq.id, rq.robot, status_code(r.status), r.reason, &r);
+    return;
+  }
+  publish_status(rq.id, rq.robot, StatusCode::kTimeout, "the map kept changing while planning");
+}
+
+void PlannerNode::publish_status(const std::string& id, const std::string& robot,
+                                 StatusCode code, const std::string& reason,
+                                 const PlanResult* r) {
+  ffrs_msgs_msg_dds__PlanStatus_ st{};
+  int32_t sec;
+  uint32_t nsec;
+  now(&sec, &nsec);
+  st.header.stamp.sec = sec;
+  st.header.stamp.nanosec = nsec;
+  st.header.frame_id = const_cast<char*>(cfg_.frame_id.c_str());
+  st.request_id = const_cast<char*>(id.c_str());
+  st.robot_id = const_cast<char*>(robot.c_str());
+  st.status = static_cast<uint8_t>(code);
+  st.status_name = const_cast<char*>(to_string(code));
+  st.reason = const_cast<char*>(reason.c_str());
+  if (r) {
+    st.search_ms = r->search_ms;
+    st.smooth_ms = r->smooth_ms;
+    st.total_ms = r->total_ms;
+    st.length = r->length;
+    st.max_curvature = std::max(r->validation.max_kappa, r->validation.max_menger);
+    st.goal_heading_error = r->validation.goal_heading_error;
+    st.points = static_cast<uint32_t>(r->path.size());
+  }
+  const dds_return_t rc = dds_write(status_writer_, &st);
+  if (rc < 0) std::fprintf(stderr, "ffrs_planner: writing status: %s\n", dds_strretcode(rc));
+  std::fprintf(stderr, "ffrs_planner: [%s] %s %s%s%s\n", id.c_str(), robot.c_str(),
+               to_string(code), reason.empty() ? "" : ": ", reason.c_str());
+}
+
+}  // namespace ffrs::dds

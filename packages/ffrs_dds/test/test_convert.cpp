@@ -1,0 +1,133 @@
+// Conversion and validation of incoming messages (no DDS traffic needed).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "ffrs_dds/convert.hpp"
+
+namespace ffrs::dds {
+namespace {
+
+struct GridMsg {
+  std::vector<std::int8_t> data;
+  nav_msgs_msg_dds__OccupancyGrid_ msg{};
+  GridMsg(uint32_t w, uint32_t h, float res, std::size_t n) : data(n, 0) {
+    msg.info.width = w;
+    msg.info.height = h;
+    msg.info.resolution = res;
+    msg.info.origin.orientation.w = 1.0;
+    msg.data._buffer = data.data();
+    msg.data._length = msg.data._maximum = static_cast<uint32_t>(n);
+  }
+};
+
+TEST(GridFromMsg, ConvertsCellsAndOrigin) {
+  GridMsg g(3, 2, 0.5f, 6);
+  g.data = {0, 100, -1, 64, 65, 0};
+  g.msg.data._buffer = g.data.data();
+  g.msg.info.origin.position.x = 10;
+  g.msg.info.origin.position.y = -4;
+  std::string err;
+  auto grid = grid_from_msg(g.msg, MapLimits{}, &err);
+  ASSERT_TRUE(grid) << err;
+  EXPECT_EQ(grid->width(), 3);
+  EXPECT_EQ(grid->height(), 2);
+  EXPECT_DOUBLE_EQ(grid->origin().x, 10);
+  EXPECT_FALSE(grid->blocked(0, 0));
+  EXPECT_TRUE(grid->blocked(1, 0));   // 100
+  EXPECT_TRUE(grid->blocked(2, 0));   // unknown
+  EXPECT_FALSE(grid->blocked(0, 1));  // 64 < 65
+  EXPECT_TRUE(grid->blocked(1, 1));   // 65
+}
+
+TEST(GridFromMsg, RejectsBadMaps) {
+  std::string err;
+  {
+    GridMsg g(3, 3, 1.0f, 8);  // length != width x height
+    EXPECT_FALSE(grid_from_msg(g.msg, MapLimits{}, &err));
+    EXPECT_NE(err.find("width x height"), std::string::npos) << err;
+  }
+  for (float res : {0.0f, -1.0f, std::nanf("")}) {
+    GridMsg g(2, 2, res, 4);
+    EXPECT_FALSE(grid_from_msg(g.msg, MapLimits{}, &err));
+    EXPECT_NE(err.find("resolution"), std::string::npos) << err;
+  }
+  {
+    GridMsg g(100000, 100000, 1.0f, 4);  // memory bomb: claims 1e10 cells
+    EXPECT_FALSE(grid_from_msg(g.msg, MapLimits{}, &err));
+    EXPECT_NE(err.find("exceeds"), std::string::npos) << err;
+  }
+  {
+    GridMsg g(0, 5, 1.0f, 0);
+    EXPECT_FALSE(grid_from_msg(g.msg, MapLimits{}, &err));
+  }
+  {
+    GridMsg g(2, 2, 1.0f, 4);
+    g.data[1] = 101;
+    EXPECT_FALSE(grid_from_msg(g.msg, MapLimits{}, &err));
+    EXPECT_NE(err.find("outside -1..100"), std::string::npos) << err;
+  }
+  {
+    GridMsg g(2, 2, 1.0f, 4);
+    g.msg.info.origin.orientation.z = std::sin(0.25);
+    g.msg.info.origin.orientation.w = std::cos(0.25);
+    EXPECT_FALSE(grid_from_msg(g.msg, MapLimits{}, &err));
+    EXPECT_NE(err.find("rotated"), std::string::npos) << err;
+  }
+  {
+    GridMsg g(2, 2, 1.0f, 4);
+    g.msg.info.origin.position.x = std::nan("");
+    EXPECT_FALSE(grid_from_msg(g.msg, MapLimits{}, &err));
+  }
+}
+
+TEST(PoseFromMsg, YawAndValidation) {
+  std::string err;
+  const Pose2D p{1, 2, 2.5};
+  auto back = pose_from_msg(pose_to_msg(p), &err);
+  ASSERT_TRUE(back) << err;
+  EXPECT_NEAR(back->x, 1, 1e-12);
+  EXPECT_NEAR(back->yaw, 2.5, 1e-12);
+  geometry_msgs_msg_dds__Pose_ m = pose_to_msg(p);
+  m.orientation.w *= 2;  // not normalised
+  EXPECT_FALSE(pose_from_msg(m, &err));
+  EXPECT_NE(err.find("normalised"), std::string::npos) << err;
+  m = pose_to_msg(p);
+  m.position.y = std::nan("");
+  EXPECT_FALSE(pose_from_msg(m, &err));
+  m = geometry_msgs_msg_dds__Pose_{};  // all-zero quaternion
+  EXPECT_FALSE(pose_from_msg(m, &err));
+  m = pose_to_msg(p);
+  m.orientation = {0.7071067811865476, 0, 0, 0.7071067811865476};  // roll 90 deg
+  EXPECT_FALSE(pose_from_msg(m, &err));
+  EXPECT_NE(err.find("about z"), std::string::npos) << err;
+}
+
+TEST(PathToMsg, KeepsPosesAndFrame) {
+  const Path path{{0, 0, 0}, {0.5, 0, 0}, {1.0, 0.1, 0.2}};
+  std::vector<geometry_msgs_msg_dds__PoseStamped_> storage;
+  nav_msgs_msg_dds__Path_ msg;
+  path_to_msg(path, "map", 7, 8, &storage, &msg);
+  ASSERT_EQ(msg.poses._length, 3u);
+  EXPECT_STREQ(msg.header.frame_id, "map");
+  EXPECT_EQ(msg.poses._buffer[2].header.stamp.sec, 7);
+  std::string err;
+  EXPECT_NEAR(pose_from_msg(msg.poses._buffer[2].pose, &err)->yaw, 0.2, 1e-12);
+}
+
+TEST(GridToMsg, RoundTrip) {
+  std::string err;
+  auto g = GridMap::create(4, 3, 0.25, {1, 2}, {0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, &err);
+  ASSERT_TRUE(g);
+  std::vector<std::int8_t> storage;
+  nav_msgs_msg_dds__OccupancyGrid_ msg;
+  grid_to_msg(*g, "map", &storage, &msg);
+  auto back = grid_from_msg(msg, MapLimits{}, &err);
+  ASSERT_TRUE(back) << err;
+  EXPECT_EQ(back->cells(), g->cells());
+  EXPECT_DOUBLE_EQ(back->resolution(), 0.25);
+}
+
+}  // namespace
+}  // namespace ffrs::dds

@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.16)
+project(ffrs_system_tests LANGUAGES CXX)
+
+include(CTest)
+if(NOT BUILD_TESTING)
+  return()
+endif()
+
+find_package(ffrs_dds REQUIRED)
+find_package(GTest REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+include(GoogleTest)
+
+get_filename_component(FFRS_REPO ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+# Executables of the packages under test, found through their installed CMake configs.
+find_program(FFRS_PLANNER ffrs_planner HINTS ${ffrs_dds_DIR}/../../../bin REQUIRED NO_DEFAULT_PATH)
+get_filename_component(FFRS_DDS_BIN ${FFRS_PLANNER} DIRECTORY)
+find_program(FFRS_FASTDDS_CLIENT ffrs_fastdds_client
+  HINTS ${FFRS_DDS_BIN}/../../ffrs_fastdds_client/bin ${FFRS_DDS_BIN})
+
+# Every test keeps DDS on loopback and uses its own domain id.
+set(FFRS_ENV
+  "CYCLONEDDS_URI=file://${FFRS_REPO}/config/cyclonedds-loopback.xml"
+  "FASTRTPS_DEFAULT_PROFILES_FILE=${FFRS_REPO}/config/fastdds-loopback.xml")
+
+add_executable(test_planner_input test_planner_input.cpp)
+target_compile_definitions(test_planner_input PRIVATE
+  FFRS_PLANNER_EXE="${FFRS_PLANNER}" FFRS_REPO_DIR="${FFRS_REPO}")
+target_link_libraries(test_planner_input PRIVATE ffrs_dds::ffrs_dds GTest::gtest_main)
+add_test(NAME planner_input COMMAND test_planner_input)
+set_tests_properties(planner_input PROPERTIES ENVIRONMENT "${FFRS_ENV};FFRS_TEST_DOMAIN=41" TIMEOUT 180)
+
+add_test(NAME planner_processes
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_processes.py
+    --bin ${FFRS_DDS_BIN} --repo ${FFRS_REPO} --fastdds-client "${FFRS_FASTDDS_CLIENT}"
+    --work ${CMAKE_CURRENT_BINARY_DIR}/processes --domain 42)
+set_tests_properties(planner_processes PROPERTIES ENVIRONMENT "${FFRS_ENV}" TIMEOUT 300)

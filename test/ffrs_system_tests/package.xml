@@ -1,0 +1,17 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>ffrs_system_tests</name>
+  <version>0.1.0</version>
+  <description>System tests of ffrs: real processes (planner, map publisher, goal tool, Fast DDS client) talking over DDS on loopback, each test on its own domain id and topic prefix.</description>
+  <maintainer email="maintainers@ffrs.invalid">ffrs maintainers</maintainer>
+  <license>Apache-2.0</license>
+  <buildtool_depend>cmake</buildtool_depend>
+  <depend>ffrs_dds</depend>
+  <depend>ffrs_interfaces</depend>
+  <test_depend>ffrs_fastdds_client</test_depend>
+  <test_depend>gtest</test_depend>
+  <export>
+    <build_type>cmake</build_type>
+  </export>
+</package>

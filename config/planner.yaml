@@ -46,3 +46,11 @@ planner:
     d_max: 2.0            # [m]
     max_iterations: 100
     x_sat: 3.0
+qos:                      # per topic: reliability (reliable | best_effort),
+                          # durability (volatile | transient_local), depth (KEEP_LAST)
+  map: {reliability: reliable, durability: transient_local, depth: 1}
+  goal: {reliability: reliable, durability: volatile, depth: 10}
+  robot_pose: {reliability: reliable, durability: volatile, depth: 1}
+  plan_request: {reliability: reliable, durability: volatile, depth: 1000}
+  plan: {reliability: reliable, durability: transient_local, depth: 1}
+  plan_status: {reliability: reliable, durability: volatile, depth: 1000}

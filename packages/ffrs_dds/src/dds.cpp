@@ -12,30 +12,30 @@ dds_entity_t check(dds_entity_t rc, const std::string& what) {
   return rc;
 }
 
-Qos make_qos(Profile p) {
-  Qos q(dds_create_qos(), dds_delete_qos);
-  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+QosSpec default_qos(Profile p) {
   switch (p) {
     case Profile::kMap:
-    case Profile::kPlan:
-      dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
-      break;
-    case Profile::kCommand:
-      dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
-      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1000);
-      break;
-    case Profile::kGoal:
-      dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
-      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 10);
-      break;
-    case Profile::kPose:
-      dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
-      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
-      break;
+    case Profile::kPlan: return {true, true, 1};
+    case Profile::kCommand: return {true, false, 1000};
+    case Profile::kGoal: return {true, false, 10};
+    case Profile::kPose: return {true, false, 1};
   }
+  return {};
+}
+
+Qos make_qos(const QosSpec& spec) {
+  Qos q(dds_create_qos(), dds_delete_qos);
+  if (spec.reliable)
+    dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  else
+    dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_durability(q.get(), spec.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL
+                                                    : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, spec.depth < 1 ? 1 : spec.depth);
   return q;
 }
+
+Qos make_qos(Profile p) { return make_qos(default_qos(p)); }
 
 std::string ros_topic(const std::string& prefix, const std::string& name) {
   return "rt/" + prefix + name;
@@ -51,13 +51,23 @@ dds_entity_t Participant::topic(const dds_topic_descriptor_t* desc, const std::s
 
 dds_entity_t Participant::reader(const dds_topic_descriptor_t* desc, const std::string& name,
                                  Profile qos) {
+  return reader(desc, name, default_qos(qos));
+}
+
+dds_entity_t Participant::writer(const dds_topic_descriptor_t* desc, const std::string& name,
+                                 Profile qos) {
+  return writer(desc, name, default_qos(qos));
+}
+
+dds_entity_t Participant::reader(const dds_topic_descriptor_t* desc, const std::string& name,
+                                 const QosSpec& qos) {
   const Qos q = make_qos(qos);
   return check(dds_create_reader(p_.get(), topic(desc, name), q.get(), nullptr),
                "dds_create_reader " + name);
 }
 
 dds_entity_t Participant::writer(const dds_topic_descriptor_t* desc, const std::string& name,
-                                 Profile qos) {
+                                 const QosSpec& qos) {
   const Qos q = make_qos(qos);
   return check(dds_create_writer(p_.get(), topic(desc, name), q.get(), nullptr),
                "dds_create_writer " + name);

@@ -69,6 +69,33 @@ Setter text(std::string* out) {
   };
 }
 
+// A QoS block: {reliability: reliable|best_effort, durability: volatile|transient_local,
+// depth: N}.
+Setter qos_block(QosSpec* q) {
+  return [q](const YAML::Node& n, const std::string& key, std::string* err) {
+    std::string rel = q->reliable ? "reliable" : "best_effort";
+    std::string dur = q->transient_local ? "transient_local" : "volatile";
+    const std::map<std::string, Setter> f{
+        {"reliability", text(&rel)}, {"durability", text(&dur)}, {"depth", number(&q->depth)}};
+    if (!read_map(n, key, f, err)) return false;
+    if (rel != "reliable" && rel != "best_effort") {
+      *err = "key '" + key + ".reliability': expected reliable or best_effort";
+      return false;
+    }
+    if (dur != "volatile" && dur != "transient_local") {
+      *err = "key '" + key + ".durability': expected volatile or transient_local";
+      return false;
+    }
+    if (q->depth < 1 || q->depth > 100000) {
+      *err = "key '" + key + ".depth': must be in [1, 100000]";
+      return false;
+    }
+    q->reliable = rel == "reliable";
+    q->transient_local = dur == "transient_local";
+    return true;
+  };
+}
+
 Setter section(const std::map<std::string, Setter>* fields) {
   return [fields](const YAML::Node& n, const std::string& key, std::string* err) {
     return read_map(n, key, *fields, err);
@@ -102,6 +129,13 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
       {"plan_request", text(&cfg->topics.plan_request)},
       {"plan", text(&cfg->topics.plan)},
       {"plan_status", text(&cfg->topics.plan_status)}};
+  const std::map<std::string, Setter> qos_fields{
+      {"map", qos_block(&cfg->qos.map)},
+      {"goal", qos_block(&cfg->qos.goal)},
+      {"robot_pose", qos_block(&cfg->qos.robot_pose)},
+      {"plan_request", qos_block(&cfg->qos.plan_request)},
+      {"plan", qos_block(&cfg->qos.plan)},
+      {"plan_status", qos_block(&cfg->qos.plan_status)}};
   const std::map<std::string, Setter> robot_fields{
       {"id", text(&cfg->robot_id)},
       {"frame_id", text(&cfg->frame_id)},
@@ -158,6 +192,7 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
       {"fallback", boolean(&p.fallback)}};
   const std::map<std::string, Setter> top{{"dds", section(&dds_fields)},
                                           {"topics", section(&topic_fields)},
+                                          {"qos", section(&qos_fields)},
                                           {"robot", section(&robot_fields)},
                                           {"map_limits", section(&limit_fields)},
                                           {"planner", section(&planner_fields)}};

@@ -83,22 +83,22 @@ PlannerNode::PlannerNode(const PlannerNodeConfig& cfg)
     : cfg_(cfg), participant_(static_cast<dds_domainid_t>(cfg.domain_id)) {
   const std::string& pre = cfg_.topic_prefix;
   map_reader_ = participant_.reader(&nav_msgs_msg_dds__OccupancyGrid__desc,
-                                    ros_topic(pre, cfg_.topics.map), Profile::kMap);
+                                    ros_topic(pre, cfg_.topics.map), cfg_.qos.map);
   goal_reader_ = participant_.reader(&geometry_msgs_msg_dds__PoseStamped__desc,
-                                     ros_topic(pre, cfg_.topics.goal), Profile::kGoal);
+                                     ros_topic(pre, cfg_.topics.goal), cfg_.qos.goal);
   pose_reader_ = participant_.reader(
       cfg_.robot_pose_type == PoseType::kPoseStamped
           ? &geometry_msgs_msg_dds__PoseStamped__desc
           : &geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc,
-      ros_topic(pre, cfg_.topics.robot_pose), Profile::kPose);
+      ros_topic(pre, cfg_.topics.robot_pose), cfg_.qos.robot_pose);
   request_reader_ = participant_.reader(&ffrs_msgs_msg_dds__PlanRequest__desc,
                                         ros_topic(pre, cfg_.topics.plan_request),
-                                        Profile::kCommand);
+                                        cfg_.qos.plan_request);
   plan_writer_ = participant_.writer(&nav_msgs_msg_dds__Path__desc,
-                                     ros_topic(pre, cfg_.topics.plan), Profile::kPlan);
+                                     ros_topic(pre, cfg_.topics.plan), cfg_.qos.plan);
   status_writer_ = participant_.writer(&ffrs_msgs_msg_dds__PlanStatus__desc,
                                        ros_topic(pre, cfg_.topics.plan_status),
-                                       Profile::kCommand);
+                                       cfg_.qos.plan_status);
   waitset_ = check(dds_create_waitset(participant_.get()), "dds_create_waitset");
   guard_ = check(dds_create_guardcondition(participant_.get()), "dds_create_guardcondition");
   check(dds_waitset_attach(waitset_, guard_, 0), "attach guard");

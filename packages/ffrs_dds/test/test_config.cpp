@@ -29,6 +29,14 @@ TEST(PlannerConfig, ValuesAreApplied) {
   EXPECT_DOUBLE_EQ(cfg.planner.robot.footprint.length, 11);
   EXPECT_DOUBLE_EQ(cfg.planner.search.time_budget, 0.5);
   EXPECT_EQ(cfg.planner.smoother.mode, SmootherMode::kOriginal);
+  EXPECT_TRUE(cfg.qos.map.transient_local);  // default kept
+  ASSERT_TRUE(parse_planner_config(
+      "qos: {goal: {reliability: best_effort, depth: 5}, plan: {durability: volatile}}", &cfg,
+      &err))
+      << err;
+  EXPECT_FALSE(cfg.qos.goal.reliable);
+  EXPECT_EQ(cfg.qos.goal.depth, 5);
+  EXPECT_FALSE(cfg.qos.plan.transient_local);
 }
 
 struct BadCase {
@@ -51,6 +59,10 @@ TEST(PlannerConfig, ErrorsNameTheKey) {
       {"topics: {robot_pose_type: Odometry}", "topics.robot_pose_type"},
       {"map_limits: {occupied_threshold: 0}", "map_limits.occupied_threshold"},
       {"planner: {search: {heading_bins: 2}}", "planner.search.heading_bins"},
+      {"qos: {map: {durability: forever}}", "qos.map.durability"},
+      {"qos: {plan_status: {depth: 0}}", "qos.plan_status.depth"},
+      {"qos: {goal: {reliability: maybe}}", "qos.goal.reliability"},
+      {"qos: {plan: {deadline: 1}}", "qos.plan.deadline"},
   };
   for (const BadCase& c : cases) {
     PlannerNodeConfig cfg;

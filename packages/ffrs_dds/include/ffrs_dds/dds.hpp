@@ -64,6 +64,15 @@ enum class Profile {
   kGoal,      ///< RELIABLE, VOLATILE, KEEP_LAST 10: what rviz2 publishes goals with
   kPose,      ///< RELIABLE, VOLATILE, KEEP_LAST 1: robot poses, latest wins
 };
+/// @brief A QoS choice as configured (reliability, durability, history depth).
+struct QosSpec {
+  bool reliable = true;
+  bool transient_local = false;
+  int depth = 1;  ///< KEEP_LAST depth (>= 1)
+};
+/// @brief The default of a profile.
+QosSpec default_qos(Profile p);
+Qos make_qos(const QosSpec& spec);
 Qos make_qos(Profile p);
 
 /// @brief The ROS 2 topic name of an ffrs topic: "rt/" + prefix + name.
@@ -78,6 +87,10 @@ class Participant {
   /// Creates (or finds) the topic and a reader / writer with the profile's QoS.
   dds_entity_t reader(const dds_topic_descriptor_t* desc, const std::string& topic, Profile qos);
   dds_entity_t writer(const dds_topic_descriptor_t* desc, const std::string& topic, Profile qos);
+  dds_entity_t reader(const dds_topic_descriptor_t* desc, const std::string& topic,
+                      const QosSpec& qos);
+  dds_entity_t writer(const dds_topic_descriptor_t* desc, const std::string& topic,
+                      const QosSpec& qos);
 
  private:
   dds_entity_t topic(const dds_topic_descriptor_t* desc, const std::string& name);

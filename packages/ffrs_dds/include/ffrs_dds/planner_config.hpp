@@ -9,6 +9,7 @@
 
 #include "ffrs_core/planner.hpp"
 #include "ffrs_dds/convert.hpp"
+#include "ffrs_dds/dds.hpp"
 
 namespace ffrs::dds {
 
@@ -27,6 +28,15 @@ struct PlannerNodeConfig {
     std::string plan = "plan";
     std::string plan_status = "ffrs/plan_status";
   } topics;
+  /// QoS per topic (defaults: the README's table).
+  struct TopicQos {
+    QosSpec map = default_qos(Profile::kMap);
+    QosSpec goal = default_qos(Profile::kGoal);
+    QosSpec robot_pose = default_qos(Profile::kPose);
+    QosSpec plan_request = default_qos(Profile::kCommand);
+    QosSpec plan = default_qos(Profile::kPlan);
+    QosSpec plan_status = default_qos(Profile::kCommand);
+  } qos;
   PoseType robot_pose_type = PoseType::kPoseWithCovarianceStamped;
   std::string robot_id = "robot";
   std::string frame_id = "map";  ///< poses in any other frame are rejected

@@ -204,6 +204,33 @@ SmootherResult Smoother::smooth(const std::vector<Point2>& input, bool keep_hist
   res.average_curvature.push_back(kbar);
   if (keep_history) res.history.push_back(x);
   res.stop = SmootherStop::kIterations;
+  // Termination conditions of the proposed mode (paper Sec. 4.2): true when `trial` must be
+  // discarded (the average curvature rose, or a point went over the limit); otherwise `trial`
+  // becomes the current iterate.
+  const bool terminate = proposed && p_.use_termination;
+  auto reject = [&](const std::vector<Point2>& cand) {
+    const double kbar_new = average_curvature(cand);
+    if (terminate) {
+      if (kbar_new > kbar) {
+        res.stop = SmootherStop::kAverageCurvatureRose;
+        return true;
+      }
+      const double kmax_new = kmax_of(cand);
+      if (kmax_new > p_.kappa_limit && kmax_new > kmax_prev) {
+        res.stop = SmootherStop::kCurvatureExceeded;
+        return true;
+      }
+      kmax_prev = kmax_new;
+    }
+    kbar = kbar_new;
+    return false;
+  };
+  auto accept = [&](std::vector<Point2>* cand) {
+    x.swap(*cand);
+    ++res.iterations;
+    res.average_curvature.push_back(kbar);
+    if (keep_history) res.history.push_back(x);
+  };
   if (!proposed || p_.solver == SmootherSolver::kFixedStep) {
     // Fixed-step descent x_i -= alpha * w_i * grad_i / (w_o + w_k + w_s), the scheme of the
     // open-source implementation the paper modified. kOriginal: published gradient, fixed count.
@@ -211,25 +238,10 @@ SmootherResult Smoother::smooth(const std::vector<Point2>& input, bool keep_hist
     const double step = wsum > 0 ? p_.alpha / wsum : 0.0;
     for (int it = 0; it < p_.max_iterations; ++it) {
       gradient(x, &grad);
-      for (int i = 0; i < n; ++i) trial[i] = {x[i].x - step * w[i] * grad[i].x, x[i].y - step * w[i] * grad[i].y};
-      const double kbar_new = average_curvature(trial);
-      if (proposed && p_.use_termination) {
-        if (kbar_new > kbar) {
-          res.stop = SmootherStop::kAverageCurvatureRose;
-          break;
-        }
-        const double kmax_new = kmax_of(trial);
-        if (kmax_new > p_.kappa_limit && kmax_new > kmax_prev) {
-          res.stop = SmootherStop::kCurvatureExceeded;
-          break;
-        }
-        kmax_prev = kmax_new;
-      }
-      kbar = kbar_new;
-      x.swap(trial);
-      ++res.iterations;
-      res.average_curvature.push_back(kbar);
-      if (keep_history) res.history.push_back(x);
+      for (int i = 0; i < n; ++i)
+        trial[i] = {x[i].x - step * w[i] * grad[i].x, x[i].y - step * w[i] * grad[i].y};
+      if (reject(trial)) break;
+      accept(&trial);
     }
     res.points = std::move(x);
     return res;
@@ -298,28 +310,9 @@ SmootherResult Smoother::smooth(const std::vector<Point2>& input, bool keep_hist
       res.stop = SmootherStop::kConverged;
       break;
     }
-    if (p_.use_termination) {
-      // Termination conditions (paper Sec. 4.2): keep the previous iterate.
-      const double kbar_new = average_curvature(trial);
-      if (kbar_new > kbar) {
-        res.stop = SmootherStop::kAverageCurvatureRose;
-        break;
-      }
-      const double kmax_new = kmax_of(trial);
-      if (kmax_new > p_.kappa_limit && kmax_new > kmax_prev) {
-        res.stop = SmootherStop::kCurvatureExceeded;
-        break;
-      }
-      kbar = kbar_new;
-      kmax_prev = kmax_new;
-    } else {
-      kbar = average_curvature(trial);
-    }
-    x.swap(trial);
+    if (reject(trial)) break;
+    accept(&trial);
     f = f_new;
-    ++res.iterations;
-    res.average_curvature.push_back(kbar);
-    if (keep_history) res.history.push_back(x);
   }
   res.points = std::move(x);
   return res;

@@ -1,6 +1,7 @@
 #include "ffrs_dds/dds.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
@@ -110,6 +111,19 @@ void now(int32_t* sec, uint32_t* nanosec) {
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t).count();
   *sec = static_cast<int32_t>(ns / 1000000000LL);
   *nanosec = static_cast<uint32_t>(ns % 1000000000LL);
+}
+
+namespace {
+dds_entity_t g_stop_guard = 0;
+void on_stop_signal(int) {
+  if (g_stop_guard > 0) dds_set_guardcondition(g_stop_guard, true);
+}
+}  // namespace
+
+void stop_on_signals(dds_entity_t guard) {
+  g_stop_guard = guard;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
 }
 
 void warn_if_no_config(const char* program) {

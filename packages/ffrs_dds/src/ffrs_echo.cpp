@@ -7,13 +7,6 @@
 #include "ffrs_msgs/msg/PlanStatus.h"
 #include "nav_msgs/msg/Path.h"
 
-namespace {
-dds_entity_t g_guard = 0;
-void on_signal(int) {
-  if (g_guard > 0) dds_set_guardcondition(g_guard, true);
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"ffrs_echo: print plan statuses and paths"};
   std::string prefix;
@@ -34,18 +27,17 @@ int main(int argc, char** argv) {
     const dds_entity_t pa = p.reader(&nav_msgs_msg_dds__Path__desc,
                                      ffrs::dds::ros_topic(prefix, "plan"), Profile::kPlan);
     const dds_entity_t ws = ffrs::dds::check(dds_create_waitset(p.get()), "waitset");
-    g_guard = ffrs::dds::check(dds_create_guardcondition(p.get()), "guard");
-    dds_waitset_attach(ws, g_guard, 0);
+    const dds_entity_t guard = ffrs::dds::check(dds_create_guardcondition(p.get()), "guard");
+    dds_waitset_attach(ws, guard, 0);
     dds_waitset_attach(ws, dds_create_readcondition(st, DDS_ANY_STATE), 1);
     dds_waitset_attach(ws, dds_create_readcondition(pa, DDS_ANY_STATE), 2);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    ffrs::dds::stop_on_signals(guard);
     int seen = 0;
     while (count == 0 || seen < count) {
       if (dds_waitset_wait(ws, nullptr, 0, timeout > 0 ? DDS_SECS(timeout) : DDS_INFINITY) == 0)
         break;  // timed out
       bool stop = false;
-      dds_read_guardcondition(g_guard, &stop);
+      dds_read_guardcondition(guard, &stop);
       if (stop) break;
       void* s[16] = {};
       dds_sample_info_t in[16];

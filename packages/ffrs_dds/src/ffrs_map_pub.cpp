@@ -10,13 +10,6 @@
 #include "ffrs_io/map_io.hpp"
 #include "nav_msgs/msg/OccupancyGrid.h"
 
-namespace {
-dds_entity_t g_guard = 0;
-void on_signal(int) {
-  if (g_guard > 0) dds_set_guardcondition(g_guard, true);
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"ffrs_map_pub: publish a map file on rt/map (transient-local) and stay up"};
   std::string map_path, prefix, frame = "map", topic = "map";
@@ -51,10 +44,10 @@ int main(int argc, char** argv) {
                 ffrs::dds::ros_topic(prefix, topic).c_str());
     std::fflush(stdout);
     const dds_entity_t ws = ffrs::dds::check(dds_create_waitset(p.get()), "dds_create_waitset");
-    g_guard = ffrs::dds::check(dds_create_guardcondition(p.get()), "dds_create_guardcondition");
-    ffrs::dds::check(dds_waitset_attach(ws, g_guard, 0), "attach");
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const dds_entity_t guard =
+        ffrs::dds::check(dds_create_guardcondition(p.get()), "dds_create_guardcondition");
+    ffrs::dds::check(dds_waitset_attach(ws, guard, 0), "attach");
+    ffrs::dds::stop_on_signals(guard);
     dds_waitset_wait(ws, nullptr, 0, exit_after > 0 ? DDS_SECS(exit_after) : DDS_INFINITY);
     return 0;
   } catch (const ffrs::dds::DdsError& e) {

@@ -7,10 +7,6 @@
 #include "ffrs_dds/planner_node.hpp"
 
 namespace {
-dds_entity_t g_guard = 0;
-void on_signal(int) {
-  if (g_guard > 0) dds_set_guardcondition(g_guard, true);
-}
 void usage() {
   std::fprintf(stderr,
                "usage: ffrs_planner [--config FILE.yaml] [--domain N] [--prefix P] [--robot ID]\n"
@@ -64,9 +60,7 @@ int main(int argc, char** argv) {
   ffrs::dds::warn_if_no_config("ffrs_planner");
   try {
     ffrs::dds::PlannerNode node(cfg);
-    g_guard = node.guard();
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    ffrs::dds::stop_on_signals(node.guard());
     return node.run();
   } catch (const ffrs::dds::DdsError& e) {
     std::fprintf(stderr, "ffrs_planner: DDS error: %s\n", e.what());

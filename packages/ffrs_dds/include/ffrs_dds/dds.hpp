@@ -105,6 +105,10 @@ bool wait_for_writers(dds_entity_t reader, int count, double timeout_s);
 /// @brief Current time as a ROS builtin_interfaces/Time pair.
 void now(int32_t* sec, uint32_t* nanosec);
 
+/// @brief Makes SIGINT and SIGTERM trigger `guard` (a guard condition attached to the waitset
+/// of the program's main loop), for a clean shutdown.
+void stop_on_signals(dds_entity_t guard);
+
 /// @brief Warns on stderr when CYCLONEDDS_URI is unset (tests and demos must stay on loopback).
 void warn_if_no_config(const char* program);
 

@@ -29,6 +29,7 @@ add_library(ffrs_dds
   src/dds.cpp
   src/planner_config.cpp
   src/planner_node.cpp
+  src/yaml_fields.cpp
 )
 add_library(ffrs_dds::ffrs_dds ALIAS ffrs_dds)
 target_compile_features(ffrs_dds PUBLIC cxx_std_17)
@@ -37,7 +38,8 @@ target_include_directories(ffrs_dds PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ffrs_dds
   PUBLIC ffrs_core::ffrs_core ffrs_interfaces::c_types CycloneDDS::ddsc
-  PRIVATE ${FFRS_YAML} $<BUILD_INTERFACE:ffrs_dds_warnings>)
+  PRIVATE $<BUILD_INTERFACE:ffrs_dds_warnings>)
+target_link_libraries(ffrs_dds PUBLIC ${FFRS_YAML})
 
 foreach(tool ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench)
   add_executable(${tool} src/${tool}.cpp)

@@ -51,26 +51,6 @@ StatusCode status_code(PlanStatus s) {
 
 namespace {
 
-// Takes every available sample of a reader, calling f(sample) for valid data. Loans the
-// samples from Cyclone and returns them.
-template <typename T, typename F>
-void take_all(dds_entity_t reader, F f) {
-  constexpr int kBatch = 64;
-  void* samples[kBatch];
-  dds_sample_info_t infos[kBatch];
-  while (true) {
-    // buf[0] == NULL asks Cyclone for a loan; a stale pointer would be taken for a caller
-    // buffer and written into: reset before every call.
-    samples[0] = nullptr;
-    const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
-    if (n <= 0) break;
-    for (int i = 0; i < n; ++i)
-      if (infos[i].valid_data) f(*static_cast<const T*>(samples[i]));
-    dds_return_loan(reader, samples, n);
-    if (n < kBatch) break;
-  }
-}
-
 bool frame_ok(const char* frame, const std::string& expected) {
   return frame == nullptr || frame[0] == '\0' || expected == frame;
 }
@@ -140,7 +120,7 @@ int PlannerNode::run() {
 }
 
 void PlannerNode::take_maps() {
-  take_all<nav_msgs_msg_dds__OccupancyGrid_>(map_reader_, [&](const auto& m) {
+  take_each<nav_msgs_msg_dds__OccupancyGrid_>(map_reader_, [&](const auto& m) {
     std::string err;
     if (!frame_ok(m.header.frame_id, cfg_.frame_id)) {
       publish_status("map", cfg_.robot_id, StatusCode::kBadMap,
@@ -178,16 +158,16 @@ void PlannerNode::take_poses() {
     robot_pose_ = *pose;
   };
   if (cfg_.robot_pose_type == PoseType::kPoseStamped) {
-    take_all<geometry_msgs_msg_dds__PoseStamped_>(pose_reader_,
+    take_each<geometry_msgs_msg_dds__PoseStamped_>(pose_reader_,
                                                   [&](const auto& m) { use(m.header, m.pose); });
   } else {
-    take_all<geometry_msgs_msg_dds__PoseWithCovarianceStamped_>(
+    take_each<geometry_msgs_msg_dds__PoseWithCovarianceStamped_>(
         pose_reader_, [&](const auto& m) { use(m.header, m.pose.pose); });
   }
 }
 
 void PlannerNode::take_goals() {
-  take_all<geometry_msgs_msg_dds__PoseStamped_>(goal_reader_, [&](const auto& m) {
+  take_each<geometry_msgs_msg_dds__PoseStamped_>(goal_reader_, [&](const auto& m) {
     char id[64];
     std::snprintf(id, sizeof id, "goal_pose/%d.%09u", m.header.stamp.sec, m.header.stamp.nanosec);
     if (!frame_ok(m.header.frame_id, cfg_.frame_id)) {
@@ -212,7 +192,7 @@ void PlannerNode::take_goals() {
 }
 
 void PlannerNode::take_requests() {
-  take_all<ffrs_msgs_msg_dds__PlanRequest_>(request_reader_, [&](const auto& m) {
+  take_each<ffrs_msgs_msg_dds__PlanRequest_>(request_reader_, [&](const auto& m) {
     Request rq;
     rq.id = str(m.request_id);
     if (rq.id.empty()) rq.id = "request/" + std::to_string(++counter_);
@@ -273,36 +253,18 @@ void PlannerNode::serve_pending() {
 }
 
 bool PlannerNode::cancel_requested(const std::string& robot) {
-  // Polled by the search: newer input for this robot, or a new map, pre-empts the plan.
-  const uint32_t not_read = DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE;
-  // Peek without taking (the samples stay for the main loop). Each call gets a fresh loan
-  // request (buf[0] == NULL).
-  auto peek = [&](dds_entity_t reader) {
-    void* samples[1] = {nullptr};
-    dds_sample_info_t info;
-    const dds_return_t n = dds_read_mask(reader, samples, &info, 1, 1, not_read);
-    if (n > 0) dds_return_loan(reader, samples, n);
-    return n > 0;
-  };
-  if (peek(map_reader_)) {
+  // Polled by the search: newer input for this robot, or a new map, pre-empts the plan. The
+  // samples are only peeked at; the main loop takes every state, so none is lost.
+  if (any_unread<nav_msgs_msg_dds__OccupancyGrid_>(map_reader_, [](const auto&) { return true; })) {
     map_changed_ = true;
     return true;
   }
-  if (robot == cfg_.robot_id && peek(goal_reader_)) return true;
-  bool newer = false;
-  constexpr int kBatch = 32;
-  void* rs[kBatch] = {nullptr};
-  dds_sample_info_t infos[kBatch];
-  const dds_return_t n = dds_read_mask(request_reader_, rs, infos, kBatch, kBatch, not_read);
-  for (int i = 0; i < n; ++i) {
-    if (!infos[i].valid_data) continue;
-    const auto* m = static_cast<const ffrs_msgs_msg_dds__PlanRequest_*>(rs[i]);
-    const std::string r = str(m->robot_id).empty() ? cfg_.robot_id : str(m->robot_id);
-    newer = newer || r == robot;
-  }
-  if (n > 0) dds_return_loan(request_reader_, rs, n);
-  // The samples just read are now READ; the main loop takes every state, so none is lost.
-  return newer;
+  if (robot == cfg_.robot_id &&
+      any_unread<geometry_msgs_msg_dds__PoseStamped_>(goal_reader_, [](const auto&) { return true; }))
+    return true;
+  return any_unread<ffrs_msgs_msg_dds__PlanRequest_>(request_reader_, [&](const auto& m) {
+    return (str(m.robot_id).empty() ? cfg_.robot_id : str(m.robot_id)) == robot;
+  });
 }
 
 Planner* PlannerNode::planner_for(const std::string& smoother, std::string* err) {

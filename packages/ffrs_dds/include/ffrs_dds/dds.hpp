@@ -97,6 +97,45 @@ class Participant {
   Entity p_;
 };
 
+/// @brief Size of every loaned sample buffer. Cyclone fills a loan up to the largest count
+/// ever requested on that reader (not the count of the call), so all loaned reads and takes of
+/// one reader must pass buffers of the same size: use these helpers, never a smaller array.
+inline constexpr int kLoanBatch = 64;
+
+/// @brief Takes every available sample of `reader` (loaned), calling f(const T&) for each
+/// sample with valid data.
+template <typename T, typename F>
+void take_each(dds_entity_t reader, F f) {
+  void* samples[kLoanBatch];
+  dds_sample_info_t infos[kLoanBatch];
+  while (true) {
+    samples[0] = nullptr;  // ask for a loan each time
+    const dds_return_t n = dds_take(reader, samples, infos, kLoanBatch, kLoanBatch);
+    if (n <= 0) break;
+    for (int i = 0; i < n; ++i)
+      if (infos[i].valid_data) f(*static_cast<const T*>(samples[i]));
+    dds_return_loan(reader, samples, n);
+    if (n < kLoanBatch) break;
+  }
+}
+
+/// @brief True when a not-yet-read sample with valid data satisfies pred(const T&); the samples
+/// stay in the reader (they are only marked read).
+template <typename T, typename F>
+bool any_unread(dds_entity_t reader, F pred) {
+  void* samples[kLoanBatch];
+  dds_sample_info_t infos[kLoanBatch];
+  samples[0] = nullptr;
+  const dds_return_t n =
+      dds_read_mask(reader, samples, infos, kLoanBatch, kLoanBatch,
+                    DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE);
+  bool hit = false;
+  for (int i = 0; i < n && !hit; ++i)
+    hit = infos[i].valid_data && pred(*static_cast<const T*>(samples[i]));
+  if (n > 0) dds_return_loan(reader, samples, n);
+  return hit;
+}
+
 /// @brief Blocks until `writer` has at least `count` matched readers or `timeout_s` passes.
 bool wait_for_readers(dds_entity_t writer, int count, double timeout_s);
 /// @brief Blocks until `reader` has at least `count` matched writers or `timeout_s` passes.

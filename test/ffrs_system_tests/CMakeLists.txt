@@ -15,6 +15,9 @@ get_filename_component(FFRS_REPO ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 # Executables of the packages under test, found through their installed CMake configs.
 find_program(FFRS_PLANNER ffrs_planner HINTS ${ffrs_dds_DIR}/../../../bin REQUIRED NO_DEFAULT_PATH)
 get_filename_component(FFRS_DDS_BIN ${FFRS_PLANNER} DIRECTORY)
+find_program(FFRS_COORDINATOR ffrs_coordinator
+  HINTS ${FFRS_DDS_BIN}/../../ffrs_fleet/bin REQUIRED NO_DEFAULT_PATH)
+get_filename_component(FFRS_FLEET_BIN ${FFRS_COORDINATOR} DIRECTORY)
 find_program(FFRS_FASTDDS_CLIENT ffrs_fastdds_client
   HINTS ${FFRS_DDS_BIN}/../../ffrs_fastdds_client/bin ${FFRS_DDS_BIN})
 
@@ -35,3 +38,9 @@ add_test(NAME planner_processes
     --bin ${FFRS_DDS_BIN} --repo ${FFRS_REPO} --fastdds-client "${FFRS_FASTDDS_CLIENT}"
     --work ${CMAKE_CURRENT_BINARY_DIR}/processes --domain 42)
 set_tests_properties(planner_processes PROPERTIES ENVIRONMENT "${FFRS_ENV}" TIMEOUT 300)
+
+add_test(NAME coordinator_mission
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_mission.py
+    --bin ${FFRS_FLEET_BIN} --dds-bin ${FFRS_DDS_BIN} --repo ${FFRS_REPO}
+    --work ${CMAKE_CURRENT_BINARY_DIR}/mission --domain 43)
+set_tests_properties(coordinator_mission PROPERTIES ENVIRONMENT "${FFRS_ENV}" TIMEOUT 300)

@@ -8,8 +8,9 @@
   <license>Apache-2.0</license>
   <buildtool_depend>cmake</buildtool_depend>
   <depend>ffrs_dds</depend>
+  <depend>ffrs_fleet</depend>
   <depend>ffrs_interfaces</depend>
-  <test_depend>ffrs_fastdds_client</test_depend>
+  <depend>ffrs_fastdds_client</depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

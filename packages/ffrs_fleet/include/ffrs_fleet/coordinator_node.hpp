@@ -1,0 +1,78 @@
+/**
+ * @file coordinator_node.hpp
+ * @brief The fleet coordinator component: subscribes missions, the map and both robots' poses
+ *        over DDS, plans the mission in-process with ffrs_coordinator (the core library, no DDS),
+ *        and publishes each robot's route, the rollback, the laid hose, the schedule and the
+ *        mission status, all TRANSIENT_LOCAL so that a robot that (re)starts late gets its
+ *        current plan.
+ *
+ * In-process rather than through the planner component: a mission needs several dependent
+ * core plans (the hose robot's junction depends on the shooter's route, the rollback on both
+ * robots' final poses and a map with the shooter blocked) and checks between them; over DDS
+ * each would cost a round trip and the coordinator would need the map anyway.
+ */
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "ffrs_coordinator/mission_planner.hpp"
+#include "ffrs_dds/convert.hpp"
+#include "ffrs_dds/dds.hpp"
+
+namespace ffrs::fleet {
+
+/// @brief Configuration of the coordinator (YAML: config/coordinator.yaml).
+struct CoordinatorConfig {
+  int domain_id = 0;
+  std::string topic_prefix;
+  std::string frame_id = "map";
+  struct Topics {
+    std::string mission = "ffrs/mission";
+    std::string mission_status = "ffrs/mission_status";
+    std::string schedule = "ffrs/schedule";
+    std::string map = "map";
+    std::string shooter_pose = "shooter/pose";  ///< geometry_msgs/PoseStamped
+    std::string hose_pose = "hose/pose";        ///< geometry_msgs/PoseStamped
+    std::string shooter_plan = "shooter/plan";
+    std::string hose_plan = "hose/plan";
+    std::string rollback_plan = "hose/rollback_plan";
+    std::string laid_hose = "hose/laid_hose";
+  } topics;
+  dds::MapLimits map_limits;
+  coordinator::MissionPlannerConfig mission;
+};
+
+/// @brief Parses YAML text into `cfg`; errors name the key.
+bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* cfg,
+                              std::string* error);
+bool load_coordinator_config(const std::string& path, CoordinatorConfig* cfg, std::string* error);
+
+/// @brief The component; construct, then run() until stop().
+class CoordinatorNode {
+ public:
+  explicit CoordinatorNode(const CoordinatorConfig& cfg);  ///< throws dds::DdsError
+  ~CoordinatorNode();
+  int run();
+  dds_entity_t guard() const { return guard_; }
+
+ private:
+  void take_inputs();
+  void handle_mission(const void* mission_msg);
+  void publish_status(const std::string& id, coordinator::MissionState state,
+                      const std::string& reason, const coordinator::MissionPlan* plan = nullptr);
+  bool newer_mission_waiting();
+
+  CoordinatorConfig cfg_;
+  dds::Participant participant_;
+  dds_entity_t mission_r_, map_r_, shooter_pose_r_, hose_pose_r_;
+  dds_entity_t status_w_, schedule_w_, shooter_plan_w_, hose_plan_w_, rollback_w_, laid_w_;
+  dds_entity_t waitset_, guard_;
+  std::shared_ptr<const MapContext> map_;
+  std::unique_ptr<coordinator::MissionPlanner> planner_;
+  std::optional<Pose2D> shooter_pose_, hose_pose_;
+  std::string current_mission_;
+};
+
+}  // namespace ffrs::fleet

@@ -1,0 +1,180 @@
+// ffrs_mission: injects a mission (and, if given, the robots' poses), waits for the outcome
+// (planned or rejected) and prints it; with --out it also writes the received routes as CSV.
+// Exit code 0 for planned, 1 for rejected or superseded, 3 on timeout.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <sstream>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "ffrs_dds/convert.hpp"
+#include "ffrs_dds/dds.hpp"
+#include "ffrs_msgs/msg/Mission.h"
+#include "ffrs_msgs/msg/MissionStatus.h"
+#include "geometry_msgs/msg/PoseStamped.h"
+#include "nav_msgs/msg/Path.h"
+
+namespace {
+
+bool parse(const std::string& s, ffrs::Pose2D* p, bool yaw_optional) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      v.push_back(std::stod(item));
+    } catch (...) {
+      return false;
+    }
+  }
+  if (v.size() == 2 && yaw_optional) v.push_back(0.0);
+  if (v.size() != 3) return false;
+  *p = {v[0], v[1], v[2] * ffrs::kPi / 180.0};
+  return ffrs::is_finite(*p);
+}
+
+geometry_msgs_msg_dds__PoseStamped_ stamped(const ffrs::Pose2D& p) {
+  geometry_msgs_msg_dds__PoseStamped_ m{};
+  m.header.frame_id = const_cast<char*>("map");
+  ffrs::dds::now(&m.header.stamp.sec, &m.header.stamp.nanosec);
+  m.pose = ffrs::dds::pose_to_msg(p);
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ffrs_mission: send a mission to the fleet coordinator and wait for the outcome"};
+  std::string target_s, source_s, shooter_s, hose_s, id = "mission-1", prefix, out;
+  double hose_length = 0, gap_min = 0, gap_max = 0, v_shooter = 0, v_hose = 0, timeout = 30;
+  int domain = 0;
+  app.add_option("--target", target_s, "shooter target x,y,yaw_deg")->required();
+  app.add_option("--source", source_s, "water source x,y[,yaw_deg]")->required();
+  app.add_option("--shooter-pose", shooter_s, "publish the shooter's pose x,y,yaw_deg first");
+  app.add_option("--hose-pose", hose_s, "publish the hose robot's pose x,y,yaw_deg first");
+  app.add_option("--id", id, "mission id");
+  app.add_option("--hose-length", hose_length, "[m] (0: 300)");
+  app.add_option("--gap-min", gap_min, "[m] (0: default)");
+  app.add_option("--gap-max", gap_max, "[m] (0: default)");
+  app.add_option("--shooter-speed", v_shooter, "[m/s] (0: default)");
+  app.add_option("--hose-speed", v_hose, "[m/s] (0: default)");
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--prefix", prefix, "topic prefix after rt/");
+  app.add_option("--timeout", timeout, "seconds to wait for the outcome");
+  app.add_option("--out", out, "folder for the received routes (CSV)");
+  CLI11_PARSE(app, argc, argv);
+  ffrs::Pose2D target{}, source{}, shooter{}, hose{};
+  const bool source_heading = std::count(source_s.begin(), source_s.end(), ',') == 2;
+  if (!parse(target_s, &target, false) || !parse(source_s, &source, true) ||
+      (!shooter_s.empty() && !parse(shooter_s, &shooter, false)) ||
+      (!hose_s.empty() && !parse(hose_s, &hose, false))) {
+    std::fprintf(stderr, "ffrs_mission: poses are x,y,yaw_deg (source: x,y[,yaw_deg])\n");
+    return 2;
+  }
+  ffrs::dds::warn_if_no_config("ffrs_mission");
+  using ffrs::dds::ros_topic;
+  try {
+    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
+    const ffrs::dds::QosSpec latched{true, true, 16};
+    const dds_entity_t st_r = p.reader(&ffrs_msgs_msg_dds__MissionStatus__desc,
+                                       ros_topic(prefix, "ffrs/mission_status"), latched);
+    const char* route_topics[] = {"shooter/plan", "hose/plan", "hose/rollback_plan",
+                                  "hose/laid_hose"};
+    std::vector<dds_entity_t> route_r;
+    for (const char* t : route_topics)
+      route_r.push_back(p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, t),
+                                 ffrs::dds::QosSpec{true, true, 1}));
+    if (!ffrs::dds::wait_for_writers(st_r, 1, timeout)) {
+      std::printf("timeout: no coordinator found\n");
+      return 3;
+    }
+    auto send_pose = [&](const char* topic, const ffrs::Pose2D& pose) {
+      const dds_entity_t w = p.writer(&geometry_msgs_msg_dds__PoseStamped__desc,
+                                      ros_topic(prefix, topic), ffrs::dds::Profile::kPose);
+      if (!ffrs::dds::wait_for_readers(w, 1, timeout)) return false;
+      auto m = stamped(pose);
+      dds_write(w, &m);
+      return dds_wait_for_acks(w, DDS_SECS(timeout)) == 0;
+    };
+    if (!shooter_s.empty() && !send_pose("shooter/pose", shooter)) return 3;
+    if (!hose_s.empty() && !send_pose("hose/pose", hose)) return 3;
+    const dds_entity_t w = p.writer(&ffrs_msgs_msg_dds__Mission__desc,
+                                    ros_topic(prefix, "ffrs/mission"), ffrs::dds::Profile::kCommand);
+    if (!ffrs::dds::wait_for_readers(w, 1, timeout)) return 3;
+    ffrs_msgs_msg_dds__Mission_ m{};
+    m.mission_id = id.data();
+    m.shooter_id = const_cast<char*>("shooter");
+    m.hose_id = const_cast<char*>("hose");
+    m.target = stamped(target);
+    m.water_source = stamped(source);
+    m.water_source_has_heading = source_heading;
+    m.hose_length = hose_length;
+    m.gap_min = gap_min;
+    m.gap_max = gap_max;
+    m.shooter_speed = v_shooter;
+    m.hose_speed = v_hose;
+    const auto t0 = std::chrono::steady_clock::now();
+    dds_write(w, &m);
+    const auto end = t0 + std::chrono::duration<double>(timeout);
+    while (std::chrono::steady_clock::now() < end) {
+      void* s[16] = {nullptr};
+      dds_sample_info_t in[16];
+      const dds_return_t n = dds_take(st_r, s, in, 16, 16);
+      int final_state = -1;
+      for (int i = 0; i < n; ++i) {
+        if (!in[i].valid_data) continue;
+        const auto* st = static_cast<const ffrs_msgs_msg_dds__MissionStatus_*>(s[i]);
+        if (!st->mission_id || id != st->mission_id) continue;
+        if (st->state < 2) continue;  // accepted, planning
+        final_state = st->state;
+        std::printf("mission: %s\nstate: %s\n", id.c_str(), st->state_name);
+        if (st->reason && st->reason[0]) std::printf("reason: %s\n", st->reason);
+        std::printf("plan time: %.1f ms\nshooter route: %.1f m\nhose robot route: %.1f m\n"
+                    "rollback: %.1f m\nhose used: %.1f m\n",
+                    st->plan_ms, st->shooter_length, st->hose_length_route, st->rollback_length,
+                    st->hose_used);
+      }
+      if (n > 0) dds_return_loan(st_r, s, n);
+      if (final_state == 2 && !out.empty()) {
+        // Routes were written before the status (transient local): collect them.
+        const char* names[] = {"shooter", "hose", "rollback", "laid_hose"};
+        for (std::size_t k = 0; k < route_r.size(); ++k) {
+          bool got = false;
+          for (int t = 0; t < 400 && !got; ++t) {
+            void* ps[1] = {nullptr};
+            dds_sample_info_t pi;
+            if (dds_read(route_r[k], ps, &pi, 1, 1) > 0) {
+              if (pi.valid_data) {
+                const auto* path = static_cast<const nav_msgs_msg_dds__Path_*>(ps[0]);
+                std::ofstream f(out + "/" + names[k] + ".csv");
+                f << "seq,x,y,yaw\n";
+                for (uint32_t q = 0; q < path->poses._length; ++q) {
+                  std::string e;
+                  const auto pose = ffrs::dds::pose_from_msg(path->poses._buffer[q].pose, &e);
+                  char line[128];
+                  std::snprintf(line, sizeof line, "%u,%.6f,%.6f,%.9f\n", q, pose->x, pose->y,
+                                pose->yaw);
+                  f << line;
+                }
+                got = true;
+              }
+              dds_return_loan(route_r[k], ps, 1);
+            } else {
+              std::this_thread::sleep_for(std::chrono::milliseconds(5));
+            }
+          }
+          std::printf("%s route: %s\n", names[k], got ? "received" : "NOT received");
+        }
+      }
+      if (final_state >= 0) return final_state == 2 ? 0 : 1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    std::printf("timeout: no outcome for mission %s\n", id.c_str());
+    return 3;
+  } catch (const ffrs::dds::DdsError& e) {
+    std::fprintf(stderr, "ffrs_mission: DDS error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -122,26 +122,6 @@ std::optional<GridMap> block_rect(const GridMap& map, const OrientedRect& rect,
   return GridMap::create(map.width(), map.height(), res, map.origin(), std::move(cells), error);
 }
 
-std::optional<GridMap> block_disk(const GridMap& map, Point2 center, double radius,
-                                  std::string* error) {
-  std::vector<std::uint8_t> cells = map.cells();
-  const double res = map.resolution();
-  const int i0 = std::max(0, map.cell_x(center.x - radius));
-  const int i1 = std::min(map.width() - 1, map.cell_x(center.x + radius));
-  const int j0 = std::max(0, map.cell_y(center.y - radius));
-  const int j1 = std::min(map.height() - 1, map.cell_y(center.y + radius));
-  for (int j = j0; j <= j1; ++j) {
-    for (int i = i0; i <= i1; ++i) {
-      const Point2 c = map.cell_center(i, j);
-      // Closest point of the cell square to the centre.
-      const double qx = std::clamp(center.x, c.x - 0.5 * res, c.x + 0.5 * res);
-      const double qy = std::clamp(center.y, c.y - 0.5 * res, c.y + 0.5 * res);
-      if (std::hypot(qx - center.x, qy - center.y) <= radius) cells[map.index(i, j)] = 1;
-    }
-  }
-  return GridMap::create(map.width(), map.height(), res, map.origin(), std::move(cells), error);
-}
-
 bool line_free(const GridMap& map, Point2 a, Point2 b, double step) {
   const double len = std::hypot(b.x - a.x, b.y - a.y);
   const int n = std::max(1, static_cast<int>(std::ceil(len / std::max(step, 1e-3))));

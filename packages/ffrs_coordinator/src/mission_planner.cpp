@@ -716,7 +716,7 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
     out.hose_route_length = path_length(out.hose_route);
     out.rollback_length = path_length(out.rollback_route);
     out.hose_laid = out.laid_hose.length;
-    out.hose_used = out.hose_laid;
+    out.hose_used = out.hose_laid + 2.0 * cf.hose_end_slack;
     out.hose_spare = hose_length - out.hose_used;
     out.hose_end_distance = std::hypot(out.laid_hose.points.back().x - src.x,
                                        out.laid_hose.points.back().y - src.y);

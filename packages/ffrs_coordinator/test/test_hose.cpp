@@ -270,3 +270,20 @@ TEST(Hose, TrackCrossingItselfGivesNoHoseThroughTheCrossing) {
   EXPECT_FALSE(d.ok);
   EXPECT_TRUE(d.self_crossing);
 }
+
+TEST(Hose, KinkInTheTrackIsRejected) {
+  // A track straight back from behind the shooter with a 30 deg kink 60 m on: every touchdown
+  // within the drag limit lays the hose over the kink (1.05 1/m), so there is no valid hose.
+  const GridMap map = field(200, 100);
+  Path track;
+  for (int i = 0; i <= 120; ++i) track.push_back({45.0 - 0.5 * i, 50.0, kPi});
+  const double turn = kPi / 6;
+  for (int i = 1; i <= 40; ++i)
+    track.push_back({-15.0 - 0.5 * i * std::cos(turn), 50.0 - 0.5 * i * std::sin(turn), kPi});
+  const fc::LaidHose h = fc::lay_hose({50, 50, 0}, Footprint{}, track, map, fc::HoseParams{});
+  EXPECT_FALSE(h.ok);
+  EXPECT_GT(h.rejected_bend, 0) << h.reason;
+  // Without the kink the same track gives a straight hose.
+  track.resize(121);
+  EXPECT_TRUE(fc::lay_hose({50, 50, 0}, Footprint{}, track, map, fc::HoseParams{}).ok);
+}

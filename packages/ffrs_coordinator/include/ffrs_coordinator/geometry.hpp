@@ -84,13 +84,6 @@ std::optional<GridMap> block_rect(const GridMap& map, const OrientedRect& rect,
                                   std::string* error);
 
 /**
- * @brief A copy of `map` in which every cell whose square overlaps the disk of radius `radius`
- *        [m] around `center` [m] is blocked.
- */
-std::optional<GridMap> block_disk(const GridMap& map, Point2 center, double radius,
-                                  std::string* error);
-
-/**
  * @brief True when every point sampled every `step` [m] along a->b (both ends included) lies in
  * a free cell of `map` (a thin line, e.g. the hose, against the grid).
  */

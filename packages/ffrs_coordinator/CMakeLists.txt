@@ -57,7 +57,7 @@ install(FILES
   DESTINATION ${FFRS_COORDINATOR_CMAKE_DIR})
 install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/ffrs_coordinator)
 
-# ---- tests and the timing tool (not installed)
+# ---- tests
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
@@ -73,10 +73,11 @@ if(BUILD_TESTING)
   target_link_libraries(ffrs_coordinator_tests PRIVATE ffrs_coordinator GTest::gtest_main
     ffrs_coordinator_warnings)
   gtest_discover_tests(ffrs_coordinator_tests DISCOVERY_TIMEOUT 60)
-
-  add_executable(ffrs_coordinator_timing bench/mission_timing.cpp)
-  target_compile_definitions(ffrs_coordinator_timing PRIVATE
-    FFRS_COORDINATOR_TEST_MAP="${FFRS_COORDINATOR_MAP}")
-  target_link_libraries(ffrs_coordinator_timing PRIVATE ffrs_coordinator
-    ffrs_coordinator_warnings)
 endif()
+
+# The mission benchmark (random missions, timing, a picture of a mission), installed.
+add_executable(ffrs_mission_bench bench/mission_timing.cpp)
+target_compile_definitions(ffrs_mission_bench PRIVATE
+  FFRS_COORDINATOR_TEST_MAP="${CMAKE_CURRENT_SOURCE_DIR}/../../config/maps/petrochem.yaml")
+target_link_libraries(ffrs_mission_bench PRIVATE ffrs_coordinator ffrs_coordinator_warnings)
+install(TARGETS ffrs_mission_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,7 +1,7 @@
-// ffrs_coordinator_timing: plans missions on a map and prints per-mission outcomes and the
+// ffrs_mission_bench: plans missions on a map and prints per-mission outcomes and the
 // distribution of the whole-mission planning time. Not installed; a development tool.
 //
-//   ffrs_coordinator_timing [--map MAP.yaml] [--random N] [--seed S] [--repeat R]
+//   ffrs_mission_bench [--map MAP.yaml] [--random N] [--seed S] [--repeat R]
 //                           [--svg FILE]   (figure of the first planned mission)
 //                           [--exhaustive] (plan every source heading)
 //                           [--draw M] [--zoom HALF_SIZE_M] [--show] (print requests)

@@ -1,5 +1,6 @@
 #include "ffrs_dds/convert.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -96,6 +97,18 @@ geometry_msgs_msg_dds__Pose_ pose_to_msg(const Pose2D& p) {
   m.position.y = p.y;
   m.orientation.z = std::sin(0.5 * p.yaw);
   m.orientation.w = std::cos(0.5 * p.yaw);
+  return m;
+}
+
+geometry_msgs_msg_dds__PoseStamped_ pose_stamped_now(const Pose2D& p, const char* frame) {
+  geometry_msgs_msg_dds__PoseStamped_ m{};
+  m.header.frame_id = const_cast<char*>(frame);
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  m.header.stamp.sec = static_cast<int32_t>(ns / 1000000000LL);
+  m.header.stamp.nanosec = static_cast<uint32_t>(ns % 1000000000LL);
+  m.pose = pose_to_msg(p);
   return m;
 }
 

@@ -26,14 +26,6 @@ bool parse_pose(const std::string& s, ffrs::Pose2D* p) {
   return ffrs::is_finite(*p);
 }
 
-geometry_msgs_msg_dds__PoseStamped_ stamped(const ffrs::Pose2D& p, const char* frame) {
-  geometry_msgs_msg_dds__PoseStamped_ m{};
-  m.header.frame_id = const_cast<char*>(frame);
-  ffrs::dds::now(&m.header.stamp.sec, &m.header.stamp.nanosec);
-  m.pose = ffrs::dds::pose_to_msg(p);
-  return m;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -97,7 +89,7 @@ int main(int argc, char** argv) {
         return 3;
       }
       geometry_msgs_msg_dds__PoseWithCovarianceStamped_ m{};
-      const auto ps = stamped(robot_pose, frame.c_str());
+      const auto ps = ffrs::dds::pose_stamped_now(robot_pose, frame.c_str());
       m.header = ps.header;
       m.pose.pose = ps.pose;
       ffrs::dds::check(dds_write(w, &m), "dds_write initialpose");
@@ -112,7 +104,7 @@ int main(int argc, char** argv) {
         std::printf("timeout: nobody reads %s\n", ros_topic(prefix, "goal_pose").c_str());
         return 3;
       }
-      auto m = stamped(goal, frame.c_str());
+      auto m = ffrs::dds::pose_stamped_now(goal, frame.c_str());
       char buf[64];
       std::snprintf(buf, sizeof buf, "goal_pose/%d.%09u", m.header.stamp.sec,
                     m.header.stamp.nanosec);
@@ -135,8 +127,8 @@ int main(int argc, char** argv) {
       m.request_id = const_cast<char*>(request_id.c_str());
       m.robot_id = const_cast<char*>(robot.c_str());
       m.has_start = !start_s.empty();
-      m.start = stamped(start, frame.c_str());
-      m.goal = stamped(goal, frame.c_str());
+      m.start = ffrs::dds::pose_stamped_now(start, frame.c_str());
+      m.goal = ffrs::dds::pose_stamped_now(goal, frame.c_str());
       m.smoother = const_cast<char*>(smoother.c_str());
       m.time_budget = time_budget;
       ffrs::dds::check(dds_write(w, &m), "dds_write plan_request");

@@ -164,19 +164,11 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
 }
 
 bool load_planner_config(const std::string& path, PlannerNodeConfig* cfg, std::string* error) {
-  std::ifstream f(path);
-  if (!f) {
-    *error = "cannot read config file '" + path + "'";
-    return false;
-  }
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::string err;
-  if (!parse_planner_config(ss.str(), cfg, &err)) {
-    *error = path + ": " + err;
-    return false;
-  }
-  return true;
+  return load_file(
+      path, [cfg](const std::string& text, std::string* err) {
+        return parse_planner_config(text, cfg, err);
+      },
+      error);
 }
 
 }  // namespace ffrs::dds

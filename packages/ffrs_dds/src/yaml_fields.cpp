@@ -1,6 +1,8 @@
 #include "ffrs_dds/yaml_fields.hpp"
 
 #include <cctype>
+#include <fstream>
+#include <sstream>
 
 namespace ffrs::dds::yaml {
 
@@ -86,5 +88,23 @@ bool valid_topic_name(const std::string& s) {
   return s.front() != '/' && s.back() != '/';
 }
 
+
+bool load_file(const std::string& path,
+               const std::function<bool(const std::string& text, std::string* err)>& parse,
+               std::string* error) {
+  std::ifstream f(path);
+  if (!f) {
+    *error = "cannot read config file '" + path + "'";
+    return false;
+  }
+  std::stringstream ss;
+  ss << f.rdbuf();
+  std::string err;
+  if (!parse(ss.str(), &err)) {
+    *error = path + ": " + err;
+    return false;
+  }
+  return true;
+}
 
 }  // namespace ffrs::dds::yaml

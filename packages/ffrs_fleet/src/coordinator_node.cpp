@@ -101,19 +101,11 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
 }
 
 bool load_coordinator_config(const std::string& path, CoordinatorConfig* cfg, std::string* error) {
-  std::ifstream f(path);
-  if (!f) {
-    *error = "cannot read config file '" + path + "'";
-    return false;
-  }
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::string err;
-  if (!parse_coordinator_config(ss.str(), cfg, &err)) {
-    *error = path + ": " + err;
-    return false;
-  }
-  return true;
+  return dds::yaml::load_file(
+      path, [cfg](const std::string& text, std::string* err) {
+        return parse_coordinator_config(text, cfg, err);
+      },
+      error);
 }
 
 namespace {

@@ -35,14 +35,6 @@ bool parse(const std::string& s, ffrs::Pose2D* p, bool yaw_optional) {
   return ffrs::is_finite(*p);
 }
 
-geometry_msgs_msg_dds__PoseStamped_ stamped(const ffrs::Pose2D& p) {
-  geometry_msgs_msg_dds__PoseStamped_ m{};
-  m.header.frame_id = const_cast<char*>("map");
-  ffrs::dds::now(&m.header.stamp.sec, &m.header.stamp.nanosec);
-  m.pose = ffrs::dds::pose_to_msg(p);
-  return m;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,7 +86,7 @@ int main(int argc, char** argv) {
       const dds_entity_t w = p.writer(&geometry_msgs_msg_dds__PoseStamped__desc,
                                       ros_topic(prefix, topic), ffrs::dds::Profile::kPose);
       if (!ffrs::dds::wait_for_readers(w, 1, timeout)) return false;
-      auto m = stamped(pose);
+      auto m = ffrs::dds::pose_stamped_now(pose, "map");
       dds_write(w, &m);
       return dds_wait_for_acks(w, DDS_SECS(timeout)) == 0;
     };
@@ -107,8 +99,8 @@ int main(int argc, char** argv) {
     m.mission_id = id.data();
     m.shooter_id = const_cast<char*>("shooter");
     m.hose_id = const_cast<char*>("hose");
-    m.target = stamped(target);
-    m.water_source = stamped(source);
+    m.target = ffrs::dds::pose_stamped_now(target, "map");
+    m.water_source = ffrs::dds::pose_stamped_now(source, "map");
     m.water_source_has_heading = source_heading;
     m.hose_length = hose_length;
     m.gap_min = gap_min;

@@ -18,6 +18,7 @@
 #include "ffrs_core/types.hpp"
 #include "geometry_msgs/msg/Pose.h"
 #include "nav_msgs/msg/OccupancyGrid.h"
+#include "geometry_msgs/msg/PoseStamped.h"
 #include "nav_msgs/msg/Path.h"
 
 namespace ffrs::dds {
@@ -45,6 +46,10 @@ std::optional<Pose2D> pose_from_msg(const geometry_msgs_msg_dds__Pose_& msg, std
 
 /// @brief ROS pose of a planar pose (z = 0, rotation about z).
 geometry_msgs_msg_dds__Pose_ pose_to_msg(const Pose2D& p);
+
+/// @brief A PoseStamped of a planar pose in `frame` (not owned: `frame` must outlive it),
+/// stamped now.
+geometry_msgs_msg_dds__PoseStamped_ pose_stamped_now(const Pose2D& p, const char* frame);
 
 /// @brief Builds a nav_msgs Path over `storage` (must outlive the message; not owned).
 void path_to_msg(const Path& path, const char* frame_id, int32_t sec, uint32_t nanosec,

@@ -43,6 +43,12 @@ Setter text(std::string* out);
 Setter section(const std::map<std::string, Setter>* fields);
 /// @brief {reliability: reliable|best_effort, durability: volatile|transient_local, depth: N}.
 Setter qos_block(QosSpec* q);
+/// @brief Reads the file at `path` and hands its text to `parse`; errors are prefixed with the
+/// path ("cannot read config file ..." when it cannot be read).
+bool load_file(const std::string& path,
+               const std::function<bool(const std::string& text, std::string* err)>& parse,
+               std::string* error);
+
 /// @brief Letters, digits, '_' and '/', not empty, no leading or trailing '/'.
 bool valid_topic_name(const std::string& s);
 

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "ffrs_core/collision_checker.hpp"
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_msgs/msg/PlanRequest.h"
@@ -288,6 +289,60 @@ TEST_F(PlannerProcess, NewerRequestPreemptsOlderAndEveryRequestGetsAStatus) {
   // The component is still alive and serving.
   EXPECT_EQ(request("after-burst", stamped(10, 10, 0), stamped(90, 50, 0)).name, "ok");
   EXPECT_EQ(kill(pid_, 0), 0);
+}
+
+TEST_F(PlannerProcess, MapUpdateDuringPlanningGivesAPathValidOnTheNewMap) {
+  send_map(100, 60, 1.0f, plant());
+  EXPECT_EQ(wait_status("map").name, "accepted");
+  // The new map closes the lower road with a wall (x = 70..72, y = 0..19): a plan made on the
+  // old map would cross it.
+  std::vector<std::int8_t> updated = plant();
+  for (int j = 0; j < 20; ++j)
+    for (int i = 70; i < 73; ++i) updated[j * 100 + i] = 100;
+  ffrs_msgs_msg_dds__PlanRequest_ r{};
+  const std::string id = "during-map-update";
+  r.request_id = const_cast<char*>(id.c_str());
+  r.robot_id = const_cast<char*>("");
+  r.smoother = const_cast<char*>("");
+  r.has_start = true;
+  r.start = stamped(10, 10, 0);
+  r.goal = stamped(90, 10, 0);
+  ASSERT_GE(dds_write(req_w_, &r), 0);
+  send_map(100, 60, 1.0f, updated);  // right behind the request
+  const Status st = wait_status(id);
+  ASSERT_NE(st.name, "timeout");
+  if (st.name != "ok") GTEST_SKIP() << "rejected: " << st.reason;  // rejected is allowed
+  // The published path must be collision-free on the NEW map.
+  std::vector<std::uint8_t> cells(updated.size());
+  for (std::size_t k = 0; k < cells.size(); ++k) cells[k] = updated[k] != 0;
+  std::string err;
+  auto ctx = std::make_shared<const ffrs::MapContext>(
+      *ffrs::GridMap::create(100, 60, 1.0, {0, 0}, cells, &err));
+  const ffrs::CollisionChecker checker(ctx, ffrs::Footprint{}, 0.0);
+  bool got = false;
+  for (int k = 0; k < 400 && !got; ++k) {
+    void* s[1] = {nullptr};
+    dds_sample_info_t in;
+    const dds_return_t n = dds_take(path_, s, &in, 1, 1);
+    if (n > 0 && in.valid_data) {
+      const auto* m = static_cast<const nav_msgs_msg_dds__Path_*>(s[0]);
+      const uint32_t len = m->poses._length;
+      const auto* ps = m->poses._buffer;
+      if (len > 1 && std::hypot(ps[len - 1].pose.position.x - 90,
+                                ps[len - 1].pose.position.y - 10) < 1e-6) {
+        got = true;
+        for (uint32_t i = 0; i + 1 < len; ++i)
+          ASSERT_TRUE(checker.segment_free({ps[i].pose.position.x, ps[i].pose.position.y},
+                                           {ps[i + 1].pose.position.x, ps[i + 1].pose.position.y},
+                                           0.05))
+              << "segment " << i << " collides with the updated map";
+      }
+    }
+    if (n > 0) dds_return_loan(path_, s, n);
+    if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(got);
+  EXPECT_EQ(wait_status("map").name, "accepted");
 }
 
 }  // namespace

@@ -53,4 +53,4 @@ qos:                      # per topic: reliability (reliable | best_effort),
   robot_pose: {reliability: reliable, durability: volatile, depth: 1}
   plan_request: {reliability: reliable, durability: volatile, depth: 1000}
   plan: {reliability: reliable, durability: transient_local, depth: 1}
-  plan_status: {reliability: reliable, durability: volatile, depth: 1000}
+  plan_status: {reliability: reliable, durability: transient_local, depth: 1000}

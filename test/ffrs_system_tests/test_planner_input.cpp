@@ -58,7 +58,7 @@ class PlannerProcess : public ::testing::Test {
     ASSERT_EQ(posix_spawn(&pid_, FFRS_PLANNER_EXE, nullptr, nullptr, argv.data(), environ), 0);
     p_ = new ffrs::dds::Participant(domain());
     status_ = p_->reader(&ffrs_msgs_msg_dds__PlanStatus__desc,
-                         ros_topic(prefix_, "ffrs/plan_status"), Profile::kCommand);
+                         ros_topic(prefix_, "ffrs/plan_status"), Profile::kStatus);
     path_ = p_->reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix_, "plan"), Profile::kPlan);
     map_w_ = p_->writer(&nav_msgs_msg_dds__OccupancyGrid__desc, ros_topic(prefix_, "map"),
                         Profile::kMap);

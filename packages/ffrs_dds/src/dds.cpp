@@ -18,6 +18,7 @@ QosSpec default_qos(Profile p) {
     case Profile::kMap:
     case Profile::kPlan: return {true, true, 1};
     case Profile::kCommand: return {true, false, 1000};
+    case Profile::kStatus: return {true, true, 1000};
     case Profile::kGoal: return {true, false, 10};
     case Profile::kPose: return {true, false, 1};
   }

@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
     using ffrs::dds::ros_topic;
     ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
     const dds_entity_t st_r = p.reader(&ffrs_msgs_msg_dds__PlanStatus__desc,
-                                       ros_topic(prefix, "ffrs/plan_status"), Profile::kCommand);
+                                       ros_topic(prefix, "ffrs/plan_status"), Profile::kStatus);
     const dds_entity_t path_r =
         p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, "plan"), Profile::kPlan);
     const dds_entity_t map_w = p.writer(&nav_msgs_msg_dds__OccupancyGrid__desc,

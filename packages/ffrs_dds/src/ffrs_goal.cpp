@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
     ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
     const dds_entity_t status_r = p.reader(&ffrs_msgs_msg_dds__PlanStatus__desc,
                                            ros_topic(prefix, "ffrs/plan_status"),
-                                           Profile::kCommand);
+                                           Profile::kStatus);
     const dds_entity_t path_r =
         p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, "plan"), Profile::kPlan);
     if (!ffrs::dds::wait_for_writers(status_r, 1, timeout)) {

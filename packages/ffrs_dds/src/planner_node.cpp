@@ -308,8 +308,11 @@ void PlannerNode::plan_one(const Request& rq) {
     map_changed_ = false;
     const PlanResult r = planner->plan(
         start, rq.goal, [this, &rq] { return cancel_requested(rq.robot); }, rq.time_budget);
-    if (r.status == PlanStatus::kCancelled && map_changed_) {
-      take_maps();  // plan again on the new map
+    // A map that arrived while planning (even after the last cancel poll of a short search)
+    // invalidates the result: plan again on the new map.
+    if ((r.status == PlanStatus::kCancelled && map_changed_) ||
+        any_unread<nav_msgs_msg_dds__OccupancyGrid_>(map_reader_, [](const auto&) { return true; })) {
+      take_maps();
       if (!map_) return;
       continue;
     }

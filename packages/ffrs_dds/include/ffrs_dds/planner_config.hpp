@@ -35,7 +35,7 @@ struct PlannerNodeConfig {
     QosSpec robot_pose = default_qos(Profile::kPose);
     QosSpec plan_request = default_qos(Profile::kCommand);
     QosSpec plan = default_qos(Profile::kPlan);
-    QosSpec plan_status = default_qos(Profile::kCommand);
+    QosSpec plan_status = default_qos(Profile::kStatus);
   } qos;
   PoseType robot_pose_type = PoseType::kPoseWithCovarianceStamped;
   std::string robot_id = "robot";

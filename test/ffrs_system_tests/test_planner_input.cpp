@@ -42,6 +42,7 @@ struct Status {
   int code = -1;
   double length = 0;
   unsigned points = 0;
+  long seq = -1;  // arrival order (one writer: the planner's order)
 };
 
 class PlannerProcess : public ::testing::Test {
@@ -95,7 +96,8 @@ class PlannerProcess : public ::testing::Test {
       for (int i = 0; i < n; ++i) {
         if (!in[i].valid_data) continue;
         const auto* m = static_cast<const ffrs_msgs_msg_dds__PlanStatus_*>(s[i]);
-        Status st{m->request_id, m->status_name, m->reason, m->status, m->length, m->points};
+        Status st{m->request_id, m->status_name, m->reason, m->status, m->length, m->points,
+                  ++arrivals_};
         seen_[st.id].push_back(st);
       }
       if (n > 0) dds_return_loan(status_, s, n);
@@ -158,6 +160,7 @@ class PlannerProcess : public ::testing::Test {
   static inline ffrs::dds::Participant* p_ = nullptr;
   static inline dds_entity_t status_, path_, map_w_, req_w_, goal_w_, pose_w_;
   static inline std::map<std::string, std::vector<Status>> seen_;
+  static inline long arrivals_ = 0;
 };
 
 TEST_F(PlannerProcess, BadInputGetsAStatusAndTheNextGoodRequestSucceeds) {
@@ -306,12 +309,17 @@ TEST_F(PlannerProcess, MapUpdateDuringPlanningGivesAPathValidOnTheNewMap) {
   r.smoother = const_cast<char*>("");
   r.has_start = true;
   r.start = stamped(10, 10, 0);
-  r.goal = stamped(90, 10, 0);
+  r.goal = stamped(90, 10, ffrs::kPi);  // arriving westwards: a longer search
   ASSERT_GE(dds_write(req_w_, &r), 0);
   send_map(100, 60, 1.0f, updated);  // right behind the request
   const Status st = wait_status(id);
   ASSERT_NE(st.name, "timeout");
+  const Status map_st = wait_status("map");
+  ASSERT_EQ(map_st.name, "accepted");
   if (st.name != "ok") GTEST_SKIP() << "rejected: " << st.reason;  // rejected is allowed
+  // The planner answers in order: when the update was accepted only after this answer, the
+  // plan was made and published on the old map before the update existed for the planner.
+  if (map_st.seq > st.seq) GTEST_SKIP() << "the map update arrived after the plan was done";
   // The published path must be collision-free on the NEW map.
   std::vector<std::uint8_t> cells(updated.size());
   for (std::size_t k = 0; k < cells.size(); ++k) cells[k] = updated[k] != 0;
@@ -342,7 +350,6 @@ TEST_F(PlannerProcess, MapUpdateDuringPlanningGivesAPathValidOnTheNewMap) {
     if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_TRUE(got);
-  EXPECT_EQ(wait_status("map").name, "accepted");
 }
 
 }  // namespace

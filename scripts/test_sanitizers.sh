@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Builds the whole workspace with AddressSanitizer and UndefinedBehaviorSanitizer (Debug, -O1)
+# in build-asan/ and install-asan/ and runs every test; non-zero on any failure or report.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install_deps.sh
+export MAKEFLAGS="-j${FFRS_JOBS:-2}"
+FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g"
+colcon --log-base log-asan build --base-paths packages test --build-base build-asan \
+  --install-base install-asan --parallel-workers 1 --event-handlers console_cohesion- \
+  --cmake-args -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS=$FLAGS" "-DCMAKE_C_FLAGS=$FLAGS" \
+  "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
+  "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined"
+# new_delete_type_mismatch=0: Debian's libfastrtps 2.9 itself deletes its StatisticsWriterImpl
+# through a base of another size (reported inside the library on every Fast DDS participant
+# teardown); everything else stays fatal.
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+colcon --log-base log-asan test --base-paths packages test --build-base build-asan \
+  --install-base install-asan --event-handlers console_cohesion- \
+  --return-code-on-test-failure --ctest-args --output-on-failure
+colcon test-result --test-result-base build-asan --verbose

@@ -9,6 +9,7 @@
   <buildtool_depend>cmake</buildtool_depend>
   <depend>ffrs_coordinator</depend>
   <depend>ffrs_dds</depend>
+  <depend>ffrs_io</depend>
   <depend>ffrs_interfaces</depend>
   <build_depend>cli11</build_depend>
   <export>

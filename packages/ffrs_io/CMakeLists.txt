@@ -28,6 +28,7 @@ add_library(ffrs_io
   src/csv_io.cpp
   src/curvature.cpp
   src/map_io.cpp
+  src/pose_text.cpp
   src/problem_io.cpp
   src/svg_plot.cpp
 )

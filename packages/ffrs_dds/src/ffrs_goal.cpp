@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <fstream>
 #include <thread>
+#include <tuple>
 
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
+#include "ffrs_io/pose_text.hpp"
 #include "ffrs_msgs/msg/PlanRequest.h"
 #include "ffrs_msgs/msg/PlanStatus.h"
 #include "geometry_msgs/msg/PoseStamped.h"
@@ -17,14 +19,6 @@
 
 namespace {
 
-bool parse_pose(const std::string& s, ffrs::Pose2D* p) {
-  double x, y, yaw;
-  char c1, c2;
-  std::istringstream is(s);
-  if (!(is >> x >> c1 >> y >> c2 >> yaw) || c1 != ',' || c2 != ',') return false;
-  *p = {x, y, yaw * ffrs::kPi / 180.0};
-  return ffrs::is_finite(*p);
-}
 
 }  // namespace
 
@@ -53,14 +47,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const ffrs::Pose2D goal{x, y, yaw_deg * ffrs::kPi / 180.0};
   ffrs::Pose2D start{}, robot_pose{};
-  if (!start_s.empty() && !parse_pose(start_s, &start)) {
-    std::fprintf(stderr, "ffrs_goal: --start '%s' is not x,y,yaw_deg\n", start_s.c_str());
-    return 2;
-  }
-  if (!robot_pose_s.empty() && !parse_pose(robot_pose_s, &robot_pose)) {
-    std::fprintf(stderr, "ffrs_goal: --robot-pose '%s' is not x,y,yaw_deg\n",
-                 robot_pose_s.c_str());
-    return 2;
+  std::string perr;
+  for (auto [text, out, name] : {std::tuple{&start_s, &start, "--start"},
+                                 std::tuple{&robot_pose_s, &robot_pose, "--robot-pose"}}) {
+    if (text->empty()) continue;
+    const auto pose = ffrs::io::parse_pose_deg(*text, &perr);
+    if (!pose) {
+      std::fprintf(stderr, "ffrs_goal: %s %s\n", name, perr.c_str());
+      return 2;
+    }
+    *out = *pose;
   }
   if (goal_pose && !start_s.empty()) {
     std::fprintf(stderr, "ffrs_goal: --goal-pose carries no start; use --robot-pose\n");

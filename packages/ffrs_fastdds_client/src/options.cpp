@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ffrs_fastdds_client/client.hpp"
+#include "ffrs_io/pose_text.hpp"
 
 namespace ffrs::fastdds_client {
 
@@ -74,21 +75,9 @@ std::string usage() {
 }
 
 bool parse_pose(const std::string& text, ffrs::Pose2D* pose, std::string* error) {
-  std::vector<std::string> parts;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) parts.push_back(item);
-  if (!text.empty() && text.back() == ',') parts.push_back("");
-  double v[3];
-  if (parts.size() != 3 || !parse_double(parts[0], &v[0]) || !parse_double(parts[1], &v[1]) ||
-      !parse_double(parts[2], &v[2])) {
-    if (error) *error = "expected x,y,yaw_deg with three finite numbers, got \"" + text + "\"";
-    return false;
-  }
-  pose->x = v[0];
-  pose->y = v[1];
-  pose->yaw = v[2] * ffrs::kPi / 180.0;
-  return true;
+  const auto p = ffrs::io::parse_pose_deg(text, error);
+  if (p) *pose = *p;
+  return p.has_value();
 }
 
 std::optional<ClientOptions> parse_args(int argc, const char* const* argv, std::string* error) {

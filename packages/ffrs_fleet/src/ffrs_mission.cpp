@@ -8,9 +8,11 @@
 #include <cstdio>
 #include <fstream>
 #include <thread>
+#include <tuple>
 
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
+#include "ffrs_io/pose_text.hpp"
 #include "ffrs_msgs/msg/Mission.h"
 #include "ffrs_msgs/msg/MissionStatus.h"
 #include "geometry_msgs/msg/PoseStamped.h"
@@ -18,22 +20,6 @@
 
 namespace {
 
-bool parse(const std::string& s, ffrs::Pose2D* p, bool yaw_optional) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      v.push_back(std::stod(item));
-    } catch (...) {
-      return false;
-    }
-  }
-  if (v.size() == 2 && yaw_optional) v.push_back(0.0);
-  if (v.size() != 3) return false;
-  *p = {v[0], v[1], v[2] * ffrs::kPi / 180.0};
-  return ffrs::is_finite(*p);
-}
 
 }  // namespace
 
@@ -59,11 +45,19 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   ffrs::Pose2D target{}, source{}, shooter{}, hose{};
   const bool source_heading = std::count(source_s.begin(), source_s.end(), ',') == 2;
-  if (!parse(target_s, &target, false) || !parse(source_s, &source, true) ||
-      (!shooter_s.empty() && !parse(shooter_s, &shooter, false)) ||
-      (!hose_s.empty() && !parse(hose_s, &hose, false))) {
-    std::fprintf(stderr, "ffrs_mission: poses are x,y,yaw_deg (source: x,y[,yaw_deg])\n");
-    return 2;
+  std::string perr;
+  for (auto [text, out, name, yaw_optional] :
+       {std::tuple{&target_s, &target, "--target", false},
+        std::tuple{&source_s, &source, "--source", true},
+        std::tuple{&shooter_s, &shooter, "--shooter-pose", false},
+        std::tuple{&hose_s, &hose, "--hose-pose", false}}) {
+    if (text->empty()) continue;
+    const auto pose = ffrs::io::parse_pose_deg(*text, &perr, yaw_optional);
+    if (!pose) {
+      std::fprintf(stderr, "ffrs_mission: %s %s\n", name, perr.c_str());
+      return 2;
+    }
+    *out = *pose;
   }
   ffrs::dds::warn_if_no_config("ffrs_mission");
   using ffrs::dds::ros_topic;

@@ -9,6 +9,7 @@
 #include "ffrs_core/planner.hpp"
 #include "ffrs_io/csv_io.hpp"
 #include "ffrs_io/map_io.hpp"
+#include "ffrs_io/pose_text.hpp"
 #include "ffrs_io/svg_plot.hpp"
 #include "tool_common.hpp"
 
@@ -38,12 +39,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::string err;
-  const auto start = ffrs::tools::parse_pose_deg(start_s, &err);
+  const auto start = ffrs::io::parse_pose_deg(start_s, &err);
   if (!start) {
     std::cerr << "ffrs_plan: --start " << err << "\n";
     return 2;
   }
-  const auto goal = ffrs::tools::parse_pose_deg(goal_s, &err);
+  const auto goal = ffrs::io::parse_pose_deg(goal_s, &err);
   if (!goal) {
     std::cerr << "ffrs_plan: --goal " << err << "\n";
     return 2;

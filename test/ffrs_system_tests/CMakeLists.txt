@@ -44,3 +44,10 @@ add_test(NAME coordinator_mission
     --bin ${FFRS_FLEET_BIN} --dds-bin ${FFRS_DDS_BIN} --repo ${FFRS_REPO}
     --work ${CMAKE_CURRENT_BINARY_DIR}/mission --domain 43)
 set_tests_properties(coordinator_mission PROPERTIES ENVIRONMENT "${FFRS_ENV}" TIMEOUT 300)
+
+# Further system tests, one file per topic (security, faults, load, containers, ...).
+file(GLOB FFRS_EXTRA_TEST_FILES ${CMAKE_CURRENT_SOURCE_DIR}/tests_*.cmake)
+list(SORT FFRS_EXTRA_TEST_FILES)
+foreach(f ${FFRS_EXTRA_TEST_FILES})
+  include(${f})
+endforeach()

@@ -37,7 +37,7 @@ target_include_directories(ffrs_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ffrs_dds
-  PUBLIC ffrs_core::ffrs_core ffrs_interfaces::c_types CycloneDDS::ddsc
+  PUBLIC ffrs_core::ffrs_core ffrs_io::ffrs_io ffrs_interfaces::c_types CycloneDDS::ddsc
   PRIVATE $<BUILD_INTERFACE:ffrs_dds_warnings>)
 target_link_libraries(ffrs_dds PUBLIC ${FFRS_YAML})
 
@@ -53,7 +53,7 @@ install(TARGETS ffrs_dds EXPORT ffrs_ddsTargets ARCHIVE DESTINATION ${CMAKE_INST
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT ffrs_ddsTargets NAMESPACE ffrs_dds:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffrs_dds)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ffrs_ddsConfig.cmake
-  "include(CMakeFindDependencyMacro)\nfind_dependency(ffrs_core)\nfind_dependency(ffrs_interfaces)\n"
+  "include(CMakeFindDependencyMacro)\nfind_dependency(ffrs_core)\nfind_dependency(ffrs_io)\nfind_dependency(ffrs_interfaces)\n"
   "find_dependency(CycloneDDS)\nfind_dependency(yaml-cpp)\n"
   "include(\"\${CMAKE_CURRENT_LIST_DIR}/ffrs_ddsTargets.cmake\")\n")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ffrs_ddsConfig.cmake

@@ -31,6 +31,8 @@ add_library(ffrs_io
   src/pose_text.cpp
   src/problem_io.cpp
   src/svg_plot.cpp
+  src/vehicle_profile.cpp
+  src/yaml_fields.cpp
 )
 add_library(ffrs_io::ffrs_io ALIAS ffrs_io)
 target_include_directories(ffrs_io PUBLIC
@@ -39,8 +41,8 @@ target_include_directories(ffrs_io PUBLIC
 )
 target_compile_features(ffrs_io PUBLIC cxx_std_17)
 target_link_libraries(ffrs_io
-  PUBLIC ffrs_core::ffrs_core
-  PRIVATE ${FFRS_IO_YAML_TARGET} $<BUILD_INTERFACE:ffrs_io_warnings>
+  PUBLIC ffrs_core::ffrs_core ${FFRS_IO_YAML_TARGET}
+  PRIVATE $<BUILD_INTERFACE:ffrs_io_warnings>
 )
 set_target_properties(ffrs_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -81,10 +83,12 @@ if(BUILD_TESTING)
     test/test_map_io.cpp
     test/test_problem_io.cpp
     test/test_svg_plot.cpp
+    test/test_vehicle_profile.cpp
   )
   target_compile_definitions(ffrs_io_tests PRIVATE
     FFRS_IO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
     FFRS_IO_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_tmp"
+    FFRS_IO_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/profiles"
     FFRS_IO_BENCH_MAP="/work/shared/bench/public-petrochem/field.yaml"
   )
   target_link_libraries(ffrs_io_tests PRIVATE ffrs_io::ffrs_io GTest::gtest_main ffrs_io_warnings)

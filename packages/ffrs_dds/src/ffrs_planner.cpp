@@ -5,11 +5,13 @@
 #include <string>
 
 #include "ffrs_dds/planner_node.hpp"
+#include "ffrs_io/vehicle_profile.hpp"
 
 namespace {
 void usage() {
   std::fprintf(stderr,
-               "usage: ffrs_planner [--config FILE.yaml] [--domain N] [--prefix P] [--robot ID]\n"
+               "usage: ffrs_planner [--config FILE.yaml] [--profile VEHICLE.yaml] [--domain N] [--prefix P]\n"
+               "                    [--robot ID]\n"
                "  Plans paths for goals and plan requests received over DDS (ROS 2 topics).\n"
                "  Keep DDS on loopback for tests: CYCLONEDDS_URI=file://.../cyclonedds-loopback.xml\n");
 }
@@ -17,7 +19,7 @@ void usage() {
 
 int main(int argc, char** argv) {
   ffrs::dds::PlannerNodeConfig cfg;
-  std::string config_path;
+  std::string config_path, profile_path;
   std::string domain, prefix, robot;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -29,6 +31,7 @@ int main(int argc, char** argv) {
       *out = argv[++i];
     };
     if (a == "--config") value(&config_path);
+    else if (a == "--profile") value(&profile_path);
     else if (a == "--domain") value(&domain);
     else if (a == "--prefix") value(&prefix);
     else if (a == "--robot") value(&robot);
@@ -45,6 +48,17 @@ int main(int argc, char** argv) {
   if (!config_path.empty() && !ffrs::dds::load_planner_config(config_path, &cfg, &err)) {
     std::fprintf(stderr, "ffrs_planner: config error: %s\n", err.c_str());
     return 2;
+  }
+  // A vehicle profile replaces the robot model and planner settings of the config file.
+  if (!profile_path.empty()) {
+    ffrs::io::VehicleProfile profile;
+    profile.params = cfg.planner;
+    if (!ffrs::io::load_vehicle_profile(profile_path, &profile, &err)) {
+      std::fprintf(stderr, "ffrs_planner: profile error: %s\n", err.c_str());
+      return 2;
+    }
+    cfg.planner = profile.params;
+    std::fprintf(stderr, "ffrs_planner: vehicle profile '%s'\n", profile.name.c_str());
   }
   // Command-line overrides go through the same checks as the file.
   std::string overrides;

@@ -18,6 +18,7 @@
 #include "ffrs_io/csv_io.hpp"
 #include "ffrs_io/map_io.hpp"
 #include "ffrs_io/problem_io.hpp"
+#include "ffrs_io/vehicle_profile.hpp"
 #include "tool_common.hpp"
 
 namespace {
@@ -55,6 +56,10 @@ int main(int argc, char** argv) {
   double time_budget = -1.0;
   bool no_smooth = false;
   app.add_option("--problem", problem_path, "problem.yaml (bench README format)")->required();
+  std::string profile_path;
+  app.add_option("--profile", profile_path,
+                 "vehicle profile YAML (config/profiles): robot and planner settings instead of "
+                 "the problem's robot");
   app.add_option("--smoother", smoother, "original | proposed")
       ->check(CLI::IsMember({"original", "proposed"}));
   app.add_option("--threads", threads, "worker threads (one planner each)")->check(CLI::Range(1, 64));
@@ -82,6 +87,15 @@ int main(int argc, char** argv) {
   auto ctx = std::make_shared<const ffrs::MapContext>(std::move(*grid));
   ffrs::PlannerParams params;
   params.robot = problem->robot;
+  if (!profile_path.empty()) {
+    ffrs::io::VehicleProfile profile;
+    if (!ffrs::io::load_vehicle_profile(profile_path, &profile, &err)) {
+      std::cerr << "ffrs_bench: profile: " << err << "\n";
+      return 2;
+    }
+    params = profile.params;
+    std::cout << "profile: " << profile.name << " (" << profile.description << ")\n";
+  }
   ffrs::parse_smoother_mode(smoother, &params.smoother.mode);
   params.fallback = fallback == "on" || (fallback == "auto" && smoother == "proposed");
   if (time_budget > 0) params.search.time_budget = time_budget;

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "ffrs_core/path_metrics.hpp"
 #include "ffrs_core/planner.hpp"
@@ -11,6 +12,7 @@
 #include "ffrs_io/map_io.hpp"
 #include "ffrs_io/pose_text.hpp"
 #include "ffrs_io/svg_plot.hpp"
+#include "ffrs_io/vehicle_profile.hpp"
 #include "tool_common.hpp"
 
 #ifndef FFRS_DEFAULT_MAP
@@ -21,21 +23,25 @@ int main(int argc, char** argv) {
   CLI::App app{"ffrs_plan: plan one path on a map and draw it"};
   std::string map_path = FFRS_DEFAULT_MAP;
   // Default query on the default petrochemical map: from the staging yard to a tank-farm road.
-  std::string start_s = "20,10,90", goal_s = "262,118,-90", out_dir = "out", smoother = "proposed";
+  std::string start_s = "20,10,90", goal_s = "262,118,-90", out_dir = "out", smoother;
   ffrs::PlannerParams params;
   bool compare = false;
   app.add_option("--map", map_path, "map YAML (ROS map_server format)");
   app.add_option("--start", start_s, "start pose x,y,yaw_deg (rear-axle centre, map frame)");
   app.add_option("--goal", goal_s, "goal pose x,y,yaw_deg");
   app.add_option("--out", out_dir, "output folder");
-  app.add_option("--smoother", smoother, "original | proposed")
+  app.add_option("--smoother", smoother, "original | proposed (default: the profile's, or proposed)")
       ->check(CLI::IsMember({"original", "proposed"}));
   app.add_flag("--compare", compare, "also draw the unsmoothed search path");
-  app.add_option("--length", params.robot.footprint.length, "robot length [m]");
-  app.add_option("--width", params.robot.footprint.width, "robot width [m]");
-  app.add_option("--rear-overhang", params.robot.footprint.rear_overhang, "rear overhang [m]");
-  app.add_option("--kappa-max", params.robot.kappa_max, "maximum curvature [1/m]");
-  app.add_option("--time-budget", params.search.time_budget, "search time budget [s]");
+  std::string profile_path;
+  std::optional<double> length, width, overhang, kappa, budget;
+  app.add_option("--profile", profile_path,
+                 "vehicle profile YAML (config/profiles); the options below override it");
+  app.add_option("--length", length, "robot length [m]");
+  app.add_option("--width", width, "robot width [m]");
+  app.add_option("--rear-overhang", overhang, "rear overhang [m]");
+  app.add_option("--kappa-max", kappa, "maximum curvature [1/m]");
+  app.add_option("--time-budget", budget, "search time budget [s]");
   CLI11_PARSE(app, argc, argv);
 
   std::string err;
@@ -58,7 +64,22 @@ int main(int argc, char** argv) {
     std::cerr << "ffrs_plan: " << err << "\n";
     return 2;
   }
-  ffrs::parse_smoother_mode(smoother, &params.smoother.mode);
+  if (!profile_path.empty()) {
+    ffrs::io::VehicleProfile profile;
+    if (!ffrs::io::load_vehicle_profile(profile_path, &profile, &err)) {
+      std::cerr << "ffrs_plan: profile: " << err << "\n";
+      return 2;
+    }
+    params = profile.params;
+    std::printf("profile: %s (%s)\n", profile.name.c_str(), profile.description.c_str());
+  }
+  if (length) params.robot.footprint.length = *length;
+  if (width) params.robot.footprint.width = *width;
+  if (overhang) params.robot.footprint.rear_overhang = *overhang;
+  if (kappa) params.robot.kappa_max = *kappa;
+  if (budget) params.search.time_budget = *budget;
+  if (!smoother.empty()) ffrs::parse_smoother_mode(smoother, &params.smoother.mode);
+  smoother = ffrs::to_string(params.smoother.mode);
   if (!ffrs::validate(params, &err)) {
     std::cerr << "ffrs_plan: bad parameters: " << err << "\n";
     return 2;

@@ -56,6 +56,7 @@ def main():
     ap.add_argument("--map", required=True)
     ap.add_argument("--data", required=True)
     ap.add_argument("--work", required=True)
+    ap.add_argument("--profiles", required=True)
     a = ap.parse_args()
     shutil.rmtree(a.work, ignore_errors=True)
     os.makedirs(a.work)
@@ -119,6 +120,29 @@ def main():
         for s in summary:
             if s["status"] != "ok":
                 check(s["reason"].strip() != "", f"query {s['id']} failed without a reason")
+
+    # 4. Vehicle profiles: the haul truck (9 m radius) plans the default query within its own
+    # curvature limit; the bench tool accepts a profile; a broken profile names the key.
+    tout = os.path.join(a.work, "truck")
+    truck = os.path.join(a.profiles, "haul_truck.yaml")
+    rc, log = run([a.plan, "--map", a.map, "--profile", truck, "--out", tout])
+    check(rc == 0 and "profile: haul_truck" in log, f"ffrs_plan --profile haul_truck failed: {log}")
+    if rc == 0:
+        with open(os.path.join(tout, "path.csv")) as f:
+            pts = [(float(r["x"]), float(r["y"]), float(r["yaw"])) for r in csv.DictReader(f)]
+        check_path(pts, (20, 10, math.radians(90)), (262, 118, math.radians(-90)), 1 / 9.0,
+                   "haul truck")
+        check("0.1111 limit" in open(os.path.join(tout, "plan.svg")).read(),
+              "truck picture does not show the truck's curvature limit")
+    rc, log = run([a.bench, "--problem", os.path.join(a.data, "problem.yaml"), "--profile",
+                   os.path.join(a.profiles, "water_shooter.yaml"), "--limit", "3",
+                   "--out", os.path.join(a.work, "bench_profile")])
+    check(rc == 0 and "profile: water_shooter" in log, f"ffrs_bench --profile failed: {log}")
+    bad = os.path.join(a.work, "bad_profile.yaml")
+    with open(bad, "w") as f:
+        f.write("name: bad\nrobot: {kappa_max: 0.2, wheelbase: 3}\n")
+    rc, log = run([a.plan, "--map", a.map, "--profile", bad, "--out", tout + "_bad"])
+    check(rc == 2 and "robot.wheelbase" in log, f"bad profile not rejected by key: {log}")
 
     if FAILURES:
         print(f"{len(FAILURES)} failures")

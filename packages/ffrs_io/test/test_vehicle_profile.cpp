@@ -1,0 +1,66 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "ffrs_io/vehicle_profile.hpp"
+
+namespace {
+
+using ffrs::io::load_vehicle_profile;
+using ffrs::io::parse_vehicle_profile;
+using ffrs::io::VehicleProfile;
+
+std::string profile_path(const std::string& name) {
+  return std::string(FFRS_IO_PROFILE_DIR) + "/" + name + ".yaml";
+}
+
+TEST(VehicleProfile, ShippedProfilesLoadAndDiffer) {
+  VehicleProfile shooter, hose, truck;
+  std::string err;
+  ASSERT_TRUE(load_vehicle_profile(profile_path("water_shooter"), &shooter, &err)) << err;
+  ASSERT_TRUE(load_vehicle_profile(profile_path("hose_extension"), &hose, &err)) << err;
+  ASSERT_TRUE(load_vehicle_profile(profile_path("haul_truck"), &truck, &err)) << err;
+  EXPECT_EQ(shooter.name, "water_shooter");
+  EXPECT_EQ(hose.name, "hose_extension");
+  EXPECT_EQ(truck.name, "haul_truck");
+  EXPECT_DOUBLE_EQ(shooter.params.robot.kappa_max, 0.2);
+  EXPECT_DOUBLE_EQ(hose.params.robot.kappa_max, 0.2);
+  // The truck: about 11 m x 3.4 m with a 9 m minimum turning radius.
+  EXPECT_NEAR(1.0 / truck.params.robot.kappa_max, 9.0, 0.01);
+  EXPECT_DOUBLE_EQ(truck.params.robot.footprint.length, 11.0);
+  EXPECT_DOUBLE_EQ(truck.params.robot.footprint.width, 3.4);
+  EXPECT_GT(truck.params.search.step, shooter.params.search.step);
+  EXPECT_EQ(truck.params.smoother.mode, ffrs::SmootherMode::kProposed);
+}
+
+TEST(VehicleProfile, OmittedKeysKeepTheStartingValues) {
+  VehicleProfile v;
+  v.params.search.heading_bins = 48;
+  std::string err;
+  ASSERT_TRUE(parse_vehicle_profile("name: x\nrobot: {width: 2.5}\n", &v, &err)) << err;
+  EXPECT_EQ(v.name, "x");
+  EXPECT_DOUBLE_EQ(v.params.robot.footprint.width, 2.5);
+  EXPECT_EQ(v.params.search.heading_bins, 48);
+  EXPECT_DOUBLE_EQ(v.params.robot.footprint.length, ffrs::PlannerParams{}.robot.footprint.length);
+}
+
+TEST(VehicleProfile, ErrorsNameTheKeyAndLeaveTheProfileUnchanged) {
+  VehicleProfile v;
+  v.name = "before";
+  std::string err;
+  EXPECT_FALSE(parse_vehicle_profile("robot: {lenght: 3}\n", &v, &err));
+  EXPECT_NE(err.find("unknown key 'robot.lenght'"), std::string::npos) << err;
+  EXPECT_FALSE(parse_vehicle_profile("name: y\nplanner: {search: {step: abc}}\n", &v, &err));
+  EXPECT_NE(err.find("planner.search.step"), std::string::npos) << err;
+  EXPECT_FALSE(parse_vehicle_profile("name: y\nrobot: {kappa_max: -1}\n", &v, &err));
+  EXPECT_NE(err.find("robot.kappa_max"), std::string::npos) << err;
+  EXPECT_FALSE(parse_vehicle_profile("planner: {smoother: {mode: fancy}}\n", &v, &err));
+  EXPECT_NE(err.find("planner.smoother.mode"), std::string::npos) << err;
+  EXPECT_FALSE(parse_vehicle_profile("robot: [1, 2\n", &v, &err));
+  EXPECT_NE(err.find("YAML syntax"), std::string::npos) << err;
+  EXPECT_EQ(v.name, "before");
+  EXPECT_FALSE(load_vehicle_profile("/nonexistent/profile.yaml", &v, &err));
+  EXPECT_NE(err.find("/nonexistent/profile.yaml"), std::string::npos) << err;
+}
+
+}  // namespace

@@ -1,12 +1,76 @@
 #!/usr/bin/env bash
-# The main job on the embedded default: installs what is missing, builds, plans a path on the
-# default petrochemical map shipped in config/maps and writes a picture of it.
-# Extra arguments go to ffrs_plan (e.g. --start 20,10,90 --goal 262,118,-90 --out out/demo).
+# The main job on the embedded default: installs what is missing, builds, starts the map
+# publisher, the planner and the fleet coordinator as processes on the default petrochemical
+# map (config/maps/petrochem.yaml), injects a demo mission over DDS, waits for the plans, writes
+# a picture of them (out/demo/mission.png) and prints a summary; then stops the processes.
+# All DDS traffic stays on loopback (config/cyclonedds-loopback.xml).
+#
+#   scripts/demo.sh                 the demo as host processes
+#   scripts/demo.sh --containers    the same demo with the components in containers (podman)
+#   scripts/demo.sh --plan-only     one planned path on the default map (ffrs_plan), no DDS
+# Environment: FFRS_DOMAIN (DDS domain id, default 90), FFRS_DEMO_OUT (default out/demo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+REPO=$PWD
+MODE=processes
+case "${1:-}" in
+  --containers) MODE=containers ;;
+  --plan-only) MODE=plan ;;
+  "") ;;
+  *) echo "usage: scripts/demo.sh [--containers | --plan-only]" >&2; exit 2 ;;
+esac
 scripts/install_deps.sh
 scripts/build.sh
 set +u
 source install/setup.bash
 set -u
-ffrs_plan --map config/maps/petrochem.yaml --out out/demo --compare "$@"
+OUT=${FFRS_DEMO_OUT:-out/demo}
+mkdir -p "$OUT"
+if [ "$MODE" = plan ]; then
+  exec ffrs_plan --map config/maps/petrochem.yaml --out "$OUT" --compare
+fi
+
+export CYCLONEDDS_URI="file://$REPO/config/cyclonedds-loopback.xml"
+export FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/config/fastdds-loopback.xml"
+DOMAIN=${FFRS_DOMAIN:-90}
+# The demo mission: both robots in the staging yard (the hose robot behind the shooter), a fire
+# at the tank farm, water from a hydrant beside the yard.
+MISSION=(--id demo-1 --shooter-pose 20,10,90 --hose-pose 20,4,90 --target 170,70,45
+         --source 35,10)
+
+PIDS=()
+stop_all() {
+  for p in "${PIDS[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  for p in "${PIDS[@]}"; do wait "$p" 2>/dev/null || true; done
+  PIDS=()
+}
+if [ "$MODE" = containers ]; then
+  trap 'scripts/containers.sh down >/dev/null 2>&1 || true' EXIT
+  FFRS_DOMAIN=$DOMAIN FFRS_NO_DEMO_MISSION=1 scripts/containers.sh up
+else
+  trap stop_all EXIT
+  ffrs_map_pub config/maps/petrochem.yaml --domain "$DOMAIN" >"$OUT/map_pub.log" 2>&1 &
+  PIDS+=($!)
+  ffrs_planner --config config/planner.yaml --domain "$DOMAIN" >"$OUT/planner.log" 2>&1 &
+  PIDS+=($!)
+  ffrs_coordinator --config config/coordinator.yaml --domain "$DOMAIN" \
+    >"$OUT/coordinator.log" 2>&1 &
+  PIDS+=($!)
+fi
+
+echo "== one goal for the planner component (rt/ffrs/plan_request -> rt/plan)"
+ffrs_goal --domain "$DOMAIN" --robot shooter --start 20,10,90 --x 262 --y 118 --yaw -90 \
+  --timeout 60 --path-out "$OUT/planner_path.csv" || true
+echo
+echo "== the demo mission for the fleet coordinator (rt/ffrs/mission)"
+rc=0
+ffrs_mission --domain "$DOMAIN" "${MISSION[@]}" --timeout 60 --out "$OUT" \
+  --picture "$OUT/mission.png" || rc=$?
+if [ "$MODE" = containers ]; then scripts/containers.sh down; trap - EXIT; else stop_all; fi
+echo
+if [ $rc -eq 0 ]; then
+  echo "demo: mission planned; picture $OUT/mission.png, routes $OUT/*.csv"
+else
+  echo "demo: the mission was not planned or a check failed (exit $rc); logs in $OUT" >&2
+fi
+exit $rc

@@ -21,7 +21,7 @@ target_link_libraries(ffrs_fleet PUBLIC ffrs_coordinator::ffrs_coordinator ffrs_
 
 add_executable(ffrs_coordinator src/ffrs_coordinator.cpp)
 target_link_libraries(ffrs_coordinator PRIVATE ffrs_fleet ffrs_fleet_warnings)
-add_executable(ffrs_mission src/ffrs_mission.cpp)
+add_executable(ffrs_mission src/ffrs_mission.cpp src/mission_report.cpp)
 target_link_libraries(ffrs_mission PRIVATE ffrs_dds::ffrs_dds ffrs_io::ffrs_io CLI11::CLI11 ffrs_fleet_warnings)
 set_target_properties(ffrs_coordinator ffrs_mission PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
 install(TARGETS ffrs_coordinator ffrs_mission RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -73,10 +73,17 @@ def main():
                    "--shooter-pose", "12,14,0", "--hose-pose", "4,14,0", "--timeout", "60"]
         out = os.path.join(a.work, "routes")
         os.makedirs(out, exist_ok=True)
+        picture = os.path.join(a.work, "mission_m1.svg")
         r = subprocess.run(mission + ["--id", "m1", "--target", "120,15,0", "--source", "10,5",
-                                      "--out", out], capture_output=True, text=True)
+                                      "--out", out, "--picture", picture],
+                           capture_output=True, text=True)
         print(r.stdout, r.stderr)
         check(r.returncode == 0 and "state: planned" in r.stdout, "mission m1 planned")
+        check("checks: passed" in r.stdout and "collisions" in r.stdout,
+              "ffrs_mission checked the routes on the received map")
+        svg = open(picture).read() if os.path.exists(picture) else ""
+        check(all(s in svg for s in ("shooter route", "hose robot route", "rollback", "laid hose",
+                                     "0.2 limit")), "mission picture shows routes and the limit")
         if r.returncode == 0:
             for name in ("shooter", "hose", "rollback"):
                 pts = load(os.path.join(out, name + ".csv"))

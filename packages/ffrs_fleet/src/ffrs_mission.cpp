@@ -1,18 +1,26 @@
 // ffrs_mission: injects a mission (and, if given, the robots' poses), waits for the outcome
-// (planned or rejected) and prints it; with --out it also writes the received routes as CSV.
-// Exit code 0 for planned, 1 for rejected or superseded, 3 on timeout.
+// (planned or rejected) and prints it. When planned it receives the routes, checks them on the
+// map from the map topic (length, curvature, footprint collisions, heading at the target) and
+// prints a summary; --out writes the routes as CSV, --picture draws the mission.
+// Exit code 0 for planned (and every received route passes the checks), 1 for rejected,
+// superseded or a failed check, 3 on timeout.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <sstream>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <optional>
+#include <cmath>
 #include <thread>
 #include <tuple>
 
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_io/pose_text.hpp"
+#include "mission_report.hpp"
+#include "nav_msgs/msg/OccupancyGrid.h"
 #include "ffrs_msgs/msg/Mission.h"
 #include "ffrs_msgs/msg/MissionStatus.h"
 #include "geometry_msgs/msg/PoseStamped.h"
@@ -20,6 +28,17 @@
 
 namespace {
 
+bool write_route_csv(const std::string& file, const ffrs::Path& poses) {
+  std::ofstream f(file);
+  f << "seq,x,y,yaw\n";
+  char line[128];
+  for (std::size_t q = 0; q < poses.size(); ++q) {
+    std::snprintf(line, sizeof line, "%zu,%.6f,%.6f,%.9f\n", q, poses[q].x, poses[q].y,
+                  poses[q].yaw);
+    f << line;
+  }
+  return static_cast<bool>(f);
+}
 
 }  // namespace
 
@@ -42,6 +61,15 @@ int main(int argc, char** argv) {
   app.add_option("--prefix", prefix, "topic prefix after rt/");
   app.add_option("--timeout", timeout, "seconds to wait for the outcome");
   app.add_option("--out", out, "folder for the received routes (CSV)");
+  std::string picture;
+  double kappa_max = 0.2;
+  ffrs::Footprint footprint;
+  app.add_option("--picture", picture, "draw the planned mission (FILE.svg or FILE.png)");
+  app.add_option("--kappa-max", kappa_max, "[1/m] curvature limit of the route checks")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--robot-length", footprint.length, "[m] footprint of the route checks");
+  app.add_option("--robot-width", footprint.width, "[m]");
+  app.add_option("--rear-overhang", footprint.rear_overhang, "[m]");
   CLI11_PARSE(app, argc, argv);
   ffrs::Pose2D target{}, source{}, shooter{}, hose{};
   const bool source_heading = std::count(source_s.begin(), source_s.end(), ',') == 2;
@@ -59,6 +87,10 @@ int main(int argc, char** argv) {
     }
     *out = *pose;
   }
+  if (!out.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+  }
   ffrs::dds::warn_if_no_config("ffrs_mission");
   using ffrs::dds::ros_topic;
   try {
@@ -72,6 +104,8 @@ int main(int argc, char** argv) {
     for (const char* t : route_topics)
       route_r.push_back(p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, t),
                                  ffrs::dds::QosSpec{true, true, 1}));
+    const dds_entity_t map_r = p.reader(&nav_msgs_msg_dds__OccupancyGrid__desc,
+                                        ros_topic(prefix, "map"), ffrs::dds::Profile::kMap);
     if (!ffrs::dds::wait_for_writers(st_r, 1, timeout)) {
       std::printf("timeout: no coordinator found\n");
       return 3;
@@ -101,6 +135,80 @@ int main(int argc, char** argv) {
     m.gap_max = gap_max;
     m.shooter_speed = v_shooter;
     m.hose_speed = v_hose;
+    // Receives the routes (written before the status, transient local) and the map, checks the
+    // routes, prints the summary and writes the CSVs and the picture.
+    auto report = [&](const std::vector<dds_entity_t>& readers, dds_entity_t map_reader) {
+      const char* names[] = {"shooter", "hose", "rollback", "laid_hose"};
+      std::vector<ffrs::fleet::ReceivedRoute> routes;
+      for (std::size_t k = 0; k < readers.size(); ++k) {
+        ffrs::fleet::ReceivedRoute r{names[k], false, {}};
+        for (int t = 0; t < 400 && !r.received; ++t) {
+          ffrs::dds::take_each<nav_msgs_msg_dds__Path_>(readers[k], [&](const auto& path) {
+            r.poses.clear();
+            for (uint32_t q = 0; q < path.poses._length; ++q) {
+              std::string e;
+              if (auto pose = ffrs::dds::pose_from_msg(path.poses._buffer[q].pose, &e))
+                r.poses.push_back(*pose);
+            }
+            r.received = r.poses.size() == path.poses._length;
+          });
+          if (!r.received) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        routes.push_back(std::move(r));
+      }
+      std::optional<ffrs::GridMap> grid;
+      for (int t = 0; t < 200 && !grid; ++t) {
+        ffrs::dds::take_each<nav_msgs_msg_dds__OccupancyGrid_>(map_reader, [&](const auto& msg) {
+          std::string e;
+          grid = ffrs::dds::grid_from_msg(msg, ffrs::dds::MapLimits{}, &e);
+        });
+        if (!grid) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      bool ok = true;
+      std::printf("%-10s %8s %7s %11s %11s %10s\n", "route", "length", "points",
+                  "max kappa", "max spacing", "collisions");
+      for (const auto& r : routes) {
+        if (!r.received) {
+          std::printf("%-10s NOT received\n", r.name.c_str());
+          ok = false;
+          continue;
+        }
+        const bool vehicle = r.name != "laid_hose";
+        const auto c = ffrs::fleet::check_route(r.poses, grid ? &*grid : nullptr,
+                                                vehicle ? &footprint : nullptr);
+        const std::string coll = c.collisions < 0 ? "-" : std::to_string(c.collisions);
+        std::printf("%-10s %6.1f m %7zu %7.4f 1/m %9.2f m %10s%s\n", r.name.c_str(), c.length,
+                    r.poses.size(), c.max_kappa, c.max_spacing, coll.c_str(),
+                    vehicle && c.reverse ? "  REVERSE" : "");
+        // The laid hose must not bend tighter than the limit either (5 m for 0.2 1/m).
+        ok = ok && c.max_kappa <= kappa_max + 1e-9 && c.collisions <= 0 &&
+             !(vehicle && c.reverse) && (!vehicle || c.max_spacing <= 1.0 + 1e-9);
+        if (!out.empty() && !write_route_csv(out + "/" + r.name + ".csv", r.poses)) {
+          std::fprintf(stderr, "ffrs_mission: cannot write %s/%s.csv\n", out.c_str(),
+                       r.name.c_str());
+          ok = false;
+        }
+      }
+      if (!routes.empty() && routes[0].received)
+        std::printf("shooter heading error at the target: %.2f deg, position error %.3f m\n",
+                    ffrs::fleet::end_heading_error_deg(routes[0].poses, target.yaw),
+                    std::hypot(routes[0].poses.back().x - target.x,
+                               routes[0].poses.back().y - target.y));
+      if (!grid) std::printf("map: not received, collisions not checked\n");
+      if (!picture.empty()) {
+        std::string e;
+        if (!grid) {
+          std::fprintf(stderr, "ffrs_mission: no map received, no picture\n");
+        } else if (ffrs::fleet::write_mission_figure(picture, *grid, routes, target, footprint,
+                                                     kappa_max, "mission " + id, &e)) {
+          std::printf("picture: %s\n", picture.c_str());
+        } else {
+          std::fprintf(stderr, "ffrs_mission: picture: %s\n", e.c_str());
+        }
+      }
+      std::printf("checks: %s\n", ok ? "passed" : "FAILED");
+      return ok;
+    };
     const auto t0 = std::chrono::steady_clock::now();
     dds_write(w, &m);
     const auto end = t0 + std::chrono::duration<double>(timeout);
@@ -123,37 +231,7 @@ int main(int argc, char** argv) {
                     st->hose_used);
       }
       if (n > 0) dds_return_loan(st_r, s, n);
-      if (final_state == 2 && !out.empty()) {
-        // Routes were written before the status (transient local): collect them.
-        const char* names[] = {"shooter", "hose", "rollback", "laid_hose"};
-        for (std::size_t k = 0; k < route_r.size(); ++k) {
-          bool got = false;
-          for (int t = 0; t < 400 && !got; ++t) {
-            void* ps[1] = {nullptr};
-            dds_sample_info_t pi;
-            if (dds_read(route_r[k], ps, &pi, 1, 1) > 0) {
-              if (pi.valid_data) {
-                const auto* path = static_cast<const nav_msgs_msg_dds__Path_*>(ps[0]);
-                std::ofstream f(out + "/" + names[k] + ".csv");
-                f << "seq,x,y,yaw\n";
-                for (uint32_t q = 0; q < path->poses._length; ++q) {
-                  std::string e;
-                  const auto pose = ffrs::dds::pose_from_msg(path->poses._buffer[q].pose, &e);
-                  char line[128];
-                  std::snprintf(line, sizeof line, "%u,%.6f,%.6f,%.9f\n", q, pose->x, pose->y,
-                                pose->yaw);
-                  f << line;
-                }
-                got = true;
-              }
-              dds_return_loan(route_r[k], ps, 1);
-            } else {
-              std::this_thread::sleep_for(std::chrono::milliseconds(5));
-            }
-          }
-          std::printf("%s route: %s\n", names[k], got ? "received" : "NOT received");
-        }
-      }
+      if (final_state == 2) return report(route_r, map_r) ? 0 : 1;
       if (final_state >= 0) return final_state == 2 ? 0 : 1;
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }

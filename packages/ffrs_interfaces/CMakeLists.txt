@@ -159,6 +159,12 @@ if(BUILD_TESTING)
   set(FFRS_CYCLONE_XML "${FFRS_CONFIG_DIR}/cyclonedds-loopback.xml")
   set(FFRS_FASTDDS_XML "${FFRS_CONFIG_DIR}/fastdds-loopback.xml")
 
+  # The ROS 2 .msg twins of the ffrs_msgs types match their IDL field by field.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME ffrs_msgs_ros2_twins
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_msg_twins.py
+      ${FFRS_IDL_ROOT_ABS})
+
   add_executable(ffrs_interfaces_tests
     test/test_wire_cyclone.cpp
     test/test_wire_fastdds.cpp

@@ -12,7 +12,7 @@ planner:
   lead_length: 1.0        # [m]
   search:
     step: 2.4             # [m] longer primitives for the larger radius
-    time_budget: 2.0      # [s]
+    time_budget: 1.5      # [s]
   smoother:
     mode: proposed
     d_max: 3.0            # [m] obstacle term reach

@@ -2,6 +2,7 @@
 dds:
   domain_id: 0
   topic_prefix: ""
+  # security: {keystore: DIR, identity: coordinator}  # DDS Security (scripts/make_keystore.sh); relative DIR: from the cwd
 frame_id: map
 topics:                          # ROS 2 names without "rt/"; all outputs are transient local
   mission: ffrs/mission          # ffrs_msgs/Mission (in)

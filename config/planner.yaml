@@ -3,6 +3,7 @@
 dds:
   domain_id: 0            # DDS domain
   topic_prefix: ""        # inserted after "rt/" in every topic name (test isolation)
+  # security: {keystore: DIR, identity: planner}  # DDS Security (scripts/make_keystore.sh); relative DIR: from the cwd
 topics:                   # ROS 2 names without the "rt/" prefix
   map: map                              # nav_msgs/OccupancyGrid, transient local
   goal: goal_pose                       # geometry_msgs/PoseStamped (rviz2 "2D Goal Pose")

@@ -13,6 +13,7 @@ find_package(ffrs_interfaces REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED)  # keystore checks before DDS Security starts (security.cpp)
 if(TARGET yaml-cpp::yaml-cpp)
   set(FFRS_YAML yaml-cpp::yaml-cpp)
 else()
@@ -29,6 +30,7 @@ add_library(ffrs_dds
   src/dds.cpp
   src/planner_config.cpp
   src/planner_node.cpp
+  src/security.cpp
   src/yaml_fields.cpp
 )
 add_library(ffrs_dds::ffrs_dds ALIAS ffrs_dds)
@@ -38,7 +40,7 @@ target_include_directories(ffrs_dds PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ffrs_dds
   PUBLIC ffrs_core::ffrs_core ffrs_interfaces::c_types CycloneDDS::ddsc
-  PRIVATE $<BUILD_INTERFACE:ffrs_dds_warnings>)
+  PRIVATE OpenSSL::Crypto $<BUILD_INTERFACE:ffrs_dds_warnings>)
 target_link_libraries(ffrs_dds PUBLIC ${FFRS_YAML})
 
 foreach(tool ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench)
@@ -54,7 +56,7 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT ffrs_ddsTargets NAMESPACE ffrs_dds:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffrs_dds)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ffrs_ddsConfig.cmake
   "include(CMakeFindDependencyMacro)\nfind_dependency(ffrs_core)\nfind_dependency(ffrs_interfaces)\n"
-  "find_dependency(CycloneDDS)\nfind_dependency(yaml-cpp)\n"
+  "find_dependency(CycloneDDS)\nfind_dependency(yaml-cpp)\nfind_dependency(OpenSSL)\n"
   "include(\"\${CMAKE_CURRENT_LIST_DIR}/ffrs_ddsTargets.cmake\")\n")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ffrs_ddsConfig.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffrs_dds)

@@ -43,8 +43,30 @@ std::string ros_topic(const std::string& prefix, const std::string& name) {
   return "rt/" + prefix + name;
 }
 
-Participant::Participant(dds_domainid_t domain)
-    : p_(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant")) {}
+namespace {
+dds_entity_t create_participant(dds_domainid_t domain, const SecurityConfig& sec) {
+  if (!sec.enabled())
+    return check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
+  std::string err;
+  if (!validate_security_config(sec, "security", &err)) throw DdsError("DDS Security: " + err);
+  const SecurityFiles files = security_files(sec);
+  if (!check_security_files(files, &err))
+    throw DdsError("DDS Security, identity '" + sec.identity + "': " + err);
+  Qos q(dds_create_qos(), dds_delete_qos);
+  set_security_qos(q.get(), files);
+  const dds_entity_t p = dds_create_participant(domain, q.get(), nullptr);
+  if (p < 0)
+    throw DdsError("dds_create_participant with DDS Security, identity '" + sec.identity +
+                   "' of keystore '" + files.governance.substr(0, files.governance.rfind('/')) +
+                   "': " + dds_strretcode(p) +
+                   " (Cyclone DDS Security rejected the credentials or governance; its log above "
+                   "names the reason)");
+  return p;
+}
+}  // namespace
+
+Participant::Participant(dds_domainid_t domain, const SecurityConfig& security)
+    : p_(create_participant(domain, security)) {}
 
 dds_entity_t Participant::topic(const dds_topic_descriptor_t* desc, const std::string& name) {
   return check(dds_create_topic(p_.get(), desc, name.c_str(), nullptr, nullptr),

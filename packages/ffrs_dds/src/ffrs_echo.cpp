@@ -14,13 +14,17 @@ int main(int argc, char** argv) {
   double timeout = 0.0;
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--prefix", prefix, "topic prefix after rt/");
+  ffrs::dds::SecurityConfig security;
+  app.add_option("--keystore", security.keystore,
+                 "DDS Security keystore folder (scripts/make_keystore.sh); unsecured without");
+  app.add_option("--identity", security.identity, "identity in the keystore (hq, shooter, ...)");
   app.add_option("--count", count, "exit after this many messages (0: never)");
   app.add_option("--timeout", timeout, "exit after this many seconds (0: never)");
   CLI11_PARSE(app, argc, argv);
   ffrs::dds::warn_if_no_config("ffrs_echo");
   using ffrs::dds::Profile;
   try {
-    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
+    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain), security);
     const dds_entity_t st = p.reader(&ffrs_msgs_msg_dds__PlanStatus__desc,
                                      ffrs::dds::ros_topic(prefix, "ffrs/plan_status"),
                                      Profile::kStatus);

@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
   app.add_flag("--goal-pose", goal_pose, "publish on rt/goal_pose as rviz2 does");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--prefix", prefix, "topic prefix after rt/");
+  ffrs::dds::SecurityConfig security;
+  app.add_option("--keystore", security.keystore,
+                 "DDS Security keystore folder (scripts/make_keystore.sh); unsecured without");
+  app.add_option("--identity", security.identity, "identity in the keystore (hq, shooter, ...)");
   app.add_option("--frame", frame, "frame_id of the poses");
   app.add_option("--timeout", timeout, "seconds to wait for the status");
   app.add_option("--path-out", path_out, "write the received path as CSV (seq,x,y,yaw)");
@@ -66,7 +70,7 @@ int main(int argc, char** argv) {
   using ffrs::dds::Profile;
   using ffrs::dds::ros_topic;
   try {
-    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
+    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain), security);
     const dds_entity_t status_r = p.reader(&ffrs_msgs_msg_dds__PlanStatus__desc,
                                            ros_topic(prefix, "ffrs/plan_status"),
                                            Profile::kStatus);

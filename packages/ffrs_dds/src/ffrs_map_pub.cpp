@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
   app.add_option("map", map_path, "map YAML (ROS map_server format)")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--prefix", prefix, "topic prefix after rt/ (test isolation)");
+  ffrs::dds::SecurityConfig security;
+  app.add_option("--keystore", security.keystore,
+                 "DDS Security keystore folder (scripts/make_keystore.sh); unsecured without");
+  app.add_option("--identity", security.identity, "identity in the keystore (hq, shooter, ...)");
   app.add_option("--topic", topic, "topic name after rt/<prefix>");
   app.add_option("--frame", frame, "frame_id of the map");
   app.add_option("--exit-after", exit_after, "exit after this many seconds (0: until a signal)");
@@ -30,7 +34,7 @@ int main(int argc, char** argv) {
   }
   ffrs::dds::warn_if_no_config("ffrs_map_pub");
   try {
-    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
+    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain), security);
     const dds_entity_t w = p.writer(&nav_msgs_msg_dds__OccupancyGrid__desc,
                                     ffrs::dds::ros_topic(prefix, topic), ffrs::dds::Profile::kMap);
     std::vector<std::int8_t> storage;

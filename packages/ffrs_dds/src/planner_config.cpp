@@ -20,8 +20,11 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
                               ? "PoseStamped"
                               : "PoseWithCovarianceStamped";
   PlannerParams& p = cfg->planner;
-  const std::map<std::string, Setter> dds_fields{
-      {"domain_id", number(&cfg->domain_id)}, {"topic_prefix", text(&cfg->topic_prefix)}};
+  const std::map<std::string, Setter> security_fields{
+      {"keystore", text(&cfg->security.keystore)}, {"identity", text(&cfg->security.identity)}};
+  const std::map<std::string, Setter> dds_fields{{"domain_id", number(&cfg->domain_id)},
+                                                 {"topic_prefix", text(&cfg->topic_prefix)},
+                                                 {"security", section(&security_fields)}};
   const std::map<std::string, Setter> topic_fields{
       {"map", text(&cfg->topics.map)},
       {"goal", text(&cfg->topics.goal)},
@@ -129,6 +132,7 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
     *error = "key 'dds.topic_prefix': letters, digits, '_' and '/' only, no leading '/'";
     return false;
   }
+  if (!validate_security_config(cfg->security, "dds.security", error)) return false;
   const std::pair<const char*, const std::string*> names[] = {
       {"topics.map", &cfg->topics.map},
       {"topics.goal", &cfg->topics.goal},

@@ -60,7 +60,7 @@ std::string str(const char* s) { return s ? std::string(s) : std::string(); }
 }  // namespace
 
 PlannerNode::PlannerNode(const PlannerNodeConfig& cfg)
-    : cfg_(cfg), participant_(static_cast<dds_domainid_t>(cfg.domain_id)) {
+    : cfg_(cfg), participant_(static_cast<dds_domainid_t>(cfg.domain_id), cfg.security) {
   const std::string& pre = cfg_.topic_prefix;
   map_reader_ = participant_.reader(&nav_msgs_msg_dds__OccupancyGrid__desc,
                                     ros_topic(pre, cfg_.topics.map), cfg_.qos.map);

@@ -26,8 +26,11 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
   using namespace dds::yaml;
   auto& m = cfg->mission;
   auto& t = cfg->topics;
+  const std::map<std::string, Setter> security_f{{"keystore", text(&cfg->security.keystore)},
+                                                 {"identity", text(&cfg->security.identity)}};
   const std::map<std::string, Setter> dds_f{{"domain_id", number(&cfg->domain_id)},
-                                            {"topic_prefix", text(&cfg->topic_prefix)}};
+                                            {"topic_prefix", text(&cfg->topic_prefix)},
+                                            {"security", section(&security_f)}};
   const std::map<std::string, Setter> topic_f{
       {"mission", text(&t.mission)},           {"mission_status", text(&t.mission_status)},
       {"schedule", text(&t.schedule)},         {"map", text(&t.map)},
@@ -70,6 +73,7 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
     *error = "key 'dds.domain_id': must be in [0, 232]";
     return false;
   }
+  if (!dds::validate_security_config(cfg->security, "dds.security", error)) return false;
   const std::pair<const char*, const std::string*> names[] = {
       {"topics.mission", &t.mission},           {"topics.mission_status", &t.mission_status},
       {"topics.schedule", &t.schedule},         {"topics.map", &t.map},
@@ -117,7 +121,7 @@ dds::QosSpec latched(int depth) { return {true, true, depth}; }
 }  // namespace
 
 CoordinatorNode::CoordinatorNode(const CoordinatorConfig& cfg)
-    : cfg_(cfg), participant_(static_cast<dds_domainid_t>(cfg.domain_id)) {
+    : cfg_(cfg), participant_(static_cast<dds_domainid_t>(cfg.domain_id), cfg.security) {
   using dds::Profile;
   using dds::ros_topic;
   const std::string& pre = cfg_.topic_prefix;

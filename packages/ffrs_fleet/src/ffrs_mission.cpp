@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
   app.add_option("--hose-speed", v_hose, "[m/s] (0: default)");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--prefix", prefix, "topic prefix after rt/");
+  ffrs::dds::SecurityConfig security;
+  app.add_option("--keystore", security.keystore,
+                 "DDS Security keystore folder (scripts/make_keystore.sh); unsecured without");
+  app.add_option("--identity", security.identity, "identity in the keystore (hq, shooter, ...)");
   app.add_option("--timeout", timeout, "seconds to wait for the outcome");
   app.add_option("--out", out, "folder for the received routes (CSV)");
   CLI11_PARSE(app, argc, argv);
@@ -62,7 +66,7 @@ int main(int argc, char** argv) {
   ffrs::dds::warn_if_no_config("ffrs_mission");
   using ffrs::dds::ros_topic;
   try {
-    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
+    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain), security);
     const ffrs::dds::QosSpec latched{true, true, 16};
     const dds_entity_t st_r = p.reader(&ffrs_msgs_msg_dds__MissionStatus__desc,
                                        ros_topic(prefix, "ffrs/mission_status"), latched);

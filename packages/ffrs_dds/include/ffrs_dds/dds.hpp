@@ -15,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "ffrs_dds/security.hpp"
+
 namespace ffrs::dds {
 
 /// @brief A DDS call failed; the message names the call and Cyclone's reason.
@@ -83,7 +85,9 @@ std::string ros_topic(const std::string& prefix, const std::string& name);
 /// @brief A participant with helpers for topics, readers and writers of generated types.
 class Participant {
  public:
-  explicit Participant(dds_domainid_t domain);
+  /// Unsecured when `security` is empty; otherwise DDS Security with that keystore identity
+  /// (files checked first: DdsError naming the bad file; security.hpp).
+  explicit Participant(dds_domainid_t domain, const SecurityConfig& security = {});
   dds_entity_t get() const { return p_.get(); }
 
   /// Creates (or finds) the topic and a reader / writer with the profile's QoS.

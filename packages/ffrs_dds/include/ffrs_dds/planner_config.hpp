@@ -10,6 +10,7 @@
 #include "ffrs_core/planner.hpp"
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
+#include "ffrs_dds/security.hpp"
 
 namespace ffrs::dds {
 
@@ -20,6 +21,7 @@ enum class PoseType { kPoseWithCovarianceStamped, kPoseStamped };
 struct PlannerNodeConfig {
   int domain_id = 0;
   std::string topic_prefix;  ///< inserted after "rt/" in every topic name
+  SecurityConfig security;   ///< dds.security {keystore, identity}; empty: unsecured
   struct Topics {
     std::string map = "map";
     std::string goal = "goal_pose";

@@ -27,6 +27,7 @@ namespace ffrs::fleet {
 struct CoordinatorConfig {
   int domain_id = 0;
   std::string topic_prefix;
+  dds::SecurityConfig security;  ///< dds.security {keystore, identity}; empty: unsecured
   std::string frame_id = "map";
   struct Topics {
     std::string mission = "ffrs/mission";

@@ -1,0 +1,306 @@
+#!/usr/bin/env python3
+"""DDS Security system test (loopback, own domain and topic prefixes; CYCLONEDDS_URI is set by
+CTest). A fresh keystore is made with scripts/make_keystore.sh in the work folder, plus a second,
+foreign one (its own CAs, same subject names). A secured planner, map publisher and coordinator
+run as processes; then:
+  (a) hq's goal is planned (path received);
+  (b) a participant without credentials gets no status, the planner logs nothing for it;
+  (c) an hq identity signed by the foreign CA: no status, nothing logged;
+  (d) a robot identity (shooter) may not publish plan requests or goals: its writer is refused;
+  (e) a tampered permissions document (one byte of the signed text) or governance document, a
+      missing keystore, a key of another identity: participant creation fails with a message
+      naming the file; the secured planner exits non-zero with that message;
+and after each, hq's next goal is still planned. A mission from hq is planned by the secured
+coordinator, one from a robot identity or an unsecured participant is not.
+Control: the unsecured goal is planned by an unsecured planner (so (b) is not vacuous).
+--measure N also times N secured and N unsecured goals (discovery and request->status)."""
+import argparse
+import os
+import re
+import shutil
+import signal
+import statistics
+import subprocess
+import sys
+import time
+
+FAILURES = []
+
+
+def check(cond, msg):
+    print(("ok: " if cond else "FAIL: ") + msg, flush=True)
+    if not cond:
+        FAILURES.append(msg)
+
+
+class Procs:
+    def __init__(self):
+        self.procs = []
+
+    def start(self, args, log):
+        p = subprocess.Popen(args, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+        self.procs.append(p)
+        return p
+
+    def stop_all(self):
+        for p in self.procs:
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+        for p in self.procs:
+            try:
+                p.wait(5)
+            except subprocess.TimeoutExpired:
+                p.kill()
+
+
+def run(args, timeout=60):
+    t0 = time.monotonic()
+    try:
+        r = subprocess.run(args, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None, "", "hung (killed)", time.monotonic() - t0
+    return r.returncode, r.stdout, r.stderr, time.monotonic() - t0
+
+
+def goal_to_status_ms(stdout):
+    m = re.search(r"goal to status ([0-9.]+) ms", stdout)
+    return float(m.group(1)) if m else None
+
+
+def wait_log(path, text, timeout):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if os.path.exists(path) and text in open(path).read():
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def tamper_one_byte(path, needle):
+    """Changes one byte of the signed text inside an S/MIME document (the signature is kept)."""
+    data = open(path, "rb").read()
+    i = data.find(needle.encode())
+    assert i >= 0, f"{needle} not in {path}"
+    j = i + len(needle) - 1
+    data = data[:j] + bytes([data[j] ^ 0x01]) + data[j + 1:]
+    open(path, "wb").write(data)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dds-bin", required=True)
+    ap.add_argument("--fleet-bin", required=True)
+    ap.add_argument("--repo", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--domain", type=int, default=50)
+    ap.add_argument("--measure", type=int, default=0, help="timed goals per mode (0: none)")
+    a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    dds = lambda n: os.path.join(a.dds_bin, n)
+    fleet = lambda n: os.path.join(a.fleet_bin, n)
+    log = lambda n: os.path.join(a.work, n)
+    dom = str(a.domain)
+    pid = os.getpid()
+    prefix, open_prefix = f"sec{pid}/", f"open{pid}/"
+    mapfile = os.path.join(a.repo, "config", "maps", "petrochem.yaml")
+    check("CYCLONEDDS_URI" in os.environ and "loopback" in os.environ["CYCLONEDDS_URI"],
+          "CYCLONEDDS_URI names the loopback configuration")
+
+    # Fresh keystores: ours and a foreign one (other CAs, same subject names).
+    ks, foreign = os.path.join(a.work, "keystore"), os.path.join(a.work, "foreign")
+    script = os.path.join(a.repo, "scripts", "make_keystore.sh")
+    for d in (ks, foreign):
+        shutil.rmtree(d, ignore_errors=True)
+        rc, out, err, _ = run([script, "--out", d, "--days", "2"], timeout=120)
+        check(rc == 0 and os.path.exists(os.path.join(d, "hq", "permissions.p7s")),
+              f"make_keystore.sh --out {os.path.basename(d)} ({err.strip()[-200:]})")
+    rc, _, err, _ = run([script, "--out", ks])
+    check(rc == 2 and "already holds a keystore" in err, "make_keystore.sh refuses to overwrite")
+
+    def sec(keystore, identity):
+        return ["--keystore", keystore, "--identity", identity]
+
+    def goal(extra, gid, timeout=20, pre=prefix, x="262", y="118", yaw="-90"):
+        start = [] if "--goal-pose" in extra else ["--start", "20,10,90"]
+        return run([dds("ffrs_goal"), "--domain", dom, "--prefix", pre, "--id", gid, "--x", x,
+                    "--y", y, "--yaw", yaw, "--timeout", str(timeout)] + start + extra,
+                   timeout=timeout + 30)
+
+    def planner_config(name, text):
+        path = log(name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    planner_log = log("planner.log")
+    coord_log = log("coordinator.log")
+    procs = Procs()
+    hq_goals = [0]
+
+    def hq_still_planned(after):
+        hq_goals[0] += 1
+        gid = f"hq-{hq_goals[0]}"
+        rc, out, err, _ = goal(sec(ks, "hq"), gid)
+        check(rc == 0 and "status: ok" in out and "path:" in out and f"[{gid}]" in
+              open(planner_log).read(), f"hq's goal {gid} still planned after {after}")
+
+    try:
+        cfg = planner_config("planner_secure.yaml",
+                             f"dds: {{security: {{keystore: '{ks}', identity: planner}}}}\n")
+        planner = procs.start([dds("ffrs_planner"), "--config", cfg, "--domain", dom, "--prefix",
+                               prefix], planner_log)
+        procs.start([dds("ffrs_map_pub"), mapfile, "--domain", dom, "--prefix", prefix]
+                    + sec(ks, "hq"), log("map_pub.log"))
+        ccfg = planner_config("coordinator_secure.yaml",
+                              f"dds: {{security: {{keystore: '{ks}', identity: coordinator}}}}\n")
+        coord = procs.start([fleet("ffrs_coordinator"), "--config", ccfg, "--domain", dom,
+                             "--prefix", prefix], coord_log)
+        check(wait_log(planner_log, "serving robot", 20), "secured planner starts")
+
+        # (a) hq's goal is planned and the path received.
+        rc, out, err, _ = goal(sec(ks, "hq"), "hq-a", timeout=30)
+        print(out, err)
+        check(rc == 0 and "status: ok" in out and "path:" in out,
+              "(a) hq's goal planned, path received")
+        check("[hq-a]" in open(planner_log).read(), "(a) the planner logged hq's request")
+
+        # (b) no credentials: never discovered, never reaches the planner.
+        rc, out, err, _ = goal([], "nocred-b", timeout=5)
+        check(rc == 3 and "timeout" in out, f"(b) unsecured goal gets no status (rc={rc})")
+        check("nocred-b" not in open(planner_log).read(), "(b) planner logged nothing for it")
+        hq_still_planned("(b)")
+
+        # (c) identity signed by a foreign CA.
+        rc, out, err, _ = goal(sec(foreign, "hq"), "foreign-c", timeout=5)
+        check(rc == 3 and "timeout" in out, f"(c) foreign-CA hq gets no status (rc={rc})")
+        check("foreign-c" not in open(planner_log).read(), "(c) planner logged nothing for it")
+        hq_still_planned("(c)")
+        # A foreign certificate in our keystore (our CAs): refused locally, naming the file.
+        mixed = os.path.join(a.work, "mixed")
+        shutil.rmtree(mixed, ignore_errors=True)
+        shutil.copytree(ks, mixed)
+        for f in ("cert.pem", "key.pem"):
+            shutil.copy(os.path.join(foreign, "hq", f), os.path.join(mixed, "hq", f))
+        rc, out, err, _ = goal(sec(mixed, "hq"), "mixed-c", timeout=5)
+        check(rc == 1 and "not signed by the identity CA" in err and
+              os.path.join(mixed, "hq", "cert.pem") in err,
+              f"(c) foreign certificate with our CA refused, naming the file: {err.strip()}")
+
+        # (d) a robot identity may read statuses but not publish plan requests or goals.
+        rc, out, err, _ = goal(sec(ks, "shooter"), "shooter-d", timeout=10)
+        check(rc == 1 and "dds_create_writer" in err and "plan_request" in err,
+              f"(d) shooter's plan request writer refused: {err.strip()}")
+        rc, out, err, _ = goal(sec(ks, "shooter") + ["--goal-pose"], "shooter-d2", timeout=10)
+        check(rc == 1 and "dds_create_writer" in err and "goal_pose" in err,
+              f"(d) shooter's goal_pose writer refused: {err.strip()}")
+        check("shooter-d" not in open(planner_log).read(), "(d) planner logged nothing for it")
+        hq_still_planned("(d)")
+
+        # (e) tampered documents, missing files, wrong key: refused with the file named.
+        bad = os.path.join(a.work, "tampered")
+        shutil.rmtree(bad, ignore_errors=True)
+        shutil.copytree(ks, bad)
+        perm = os.path.join(bad, "hq", "permissions.p7s")
+        tamper_one_byte(perm, "<max>232")  # the domain range of hq's grant
+        rc, out, err, _ = goal(sec(bad, "hq"), "tampered-e", timeout=5)
+        check(rc == 1 and perm in err and "signature does not verify" in err,
+              f"(e) tampered permissions refused, naming the file: {err.strip()}")
+        check("tampered-e" not in open(planner_log).read(), "(e) planner logged nothing for it")
+        gov = os.path.join(bad, "governance.p7s")
+        shutil.copy(os.path.join(ks, "hq", "permissions.p7s"), perm)
+        tamper_one_byte(gov, "<data_protection_kind>ENCRYPT")
+        rc, out, err, _ = goal(sec(bad, "hq"), "tampered-g", timeout=5)
+        check(rc == 1 and gov in err and "signature does not verify" in err,
+              f"(e) tampered governance refused, naming the file: {err.strip()}")
+        # The same for a component: a planner with a tampered permissions document exits
+        # non-zero at start-up, naming the file.
+        shutil.copy(os.path.join(ks, "governance.p7s"), gov)
+        pperm = os.path.join(bad, "planner", "permissions.p7s")
+        tamper_one_byte(pperm, "<max>232")
+        bcfg = planner_config("planner_tampered.yaml",
+                              f"dds: {{security: {{keystore: '{bad}', identity: planner}}}}\n")
+        rc, out, err, _ = run([dds("ffrs_planner"), "--config", bcfg, "--domain", dom, "--prefix",
+                               f"bad{pid}/"], timeout=30)
+        check(rc == 1 and pperm in err, f"(e) planner with tampered permissions exits 1: {err.strip()}")
+        # Missing keystore / identity, a key of another identity, a config without keystore.
+        rc, out, err, _ = goal(sec(os.path.join(a.work, "nowhere"), "hq"), "missing-e", timeout=5)
+        check(rc == 1 and "cannot read" in err and "identity_ca.pem" in err,
+              f"missing keystore refused, naming the file: {err.strip()}")
+        rc, out, err, _ = goal(sec(ks, "nobody"), "nobody-e", timeout=5)
+        check(rc == 1 and os.path.join(ks, "nobody", "cert.pem") in err,
+              f"unknown identity refused, naming the file: {err.strip()}")
+        wrongkey = os.path.join(a.work, "wrongkey")
+        shutil.rmtree(wrongkey, ignore_errors=True)
+        shutil.copytree(ks, wrongkey)
+        shutil.copy(os.path.join(ks, "shooter", "key.pem"), os.path.join(wrongkey, "hq", "key.pem"))
+        rc, out, err, _ = goal(sec(wrongkey, "hq"), "wrongkey-e", timeout=5)
+        check(rc == 1 and "does not belong to certificate" in err,
+              f"key of another identity refused: {err.strip()}")
+        ncfg = planner_config("planner_nokeystore.yaml", "dds: {security: {identity: planner}}\n")
+        rc, out, err, _ = run([dds("ffrs_planner"), "--config", ncfg, "--domain", dom], timeout=20)
+        check(rc == 2 and "'dds.security.keystore'" in err,
+              f"identity without keystore is a config error: {err.strip()}")
+        check(planner.poll() is None, "secured planner still running")
+        hq_still_planned("(e)")
+
+        # Coordinator: hq's mission planned; a robot's or an unsecured one's never reaches it.
+        mission = [fleet("ffrs_mission"), "--domain", dom, "--prefix", prefix, "--target",
+                   "120,15,0", "--source", "10,5"]
+        rc, out, err, _ = run(mission + sec(ks, "hq") + ["--id", "m-hq", "--shooter-pose",
+                                                          "12,14,0", "--hose-pose", "4,14,0",
+                                                          "--timeout", "60"], timeout=90)
+        print(out, err)
+        check(rc == 0 and "state: planned" in out, "hq's mission planned by the secured coordinator")
+        rc, out, err, _ = run(mission + sec(ks, "hose") + ["--id", "m-hose", "--timeout", "10"])
+        check(rc == 1 and "dds_create_writer" in err and "ffrs/mission" in err,
+              f"hose robot's mission writer refused: {err.strip()}")
+        rc, out, err, _ = run(mission + ["--id", "m-open", "--timeout", "5"])
+        check(rc == 3 and "timeout" in out, f"unsecured mission gets no status (rc={rc})")
+        clog = open(coord_log).read()
+        check("m-hq" in clog and "m-hose" not in clog and "m-open" not in clog,
+              "coordinator logged hq's mission only")
+        check(coord.poll() is None, "secured coordinator still running")
+
+        # Control: the same unsecured goal is planned by an unsecured planner.
+        procs.start([dds("ffrs_planner"), "--domain", dom, "--prefix", open_prefix],
+                    log("planner_open.log"))
+        procs.start([dds("ffrs_map_pub"), mapfile, "--domain", dom, "--prefix", open_prefix],
+                    log("map_pub_open.log"))
+        rc, out, err, _ = goal([], "open-1", timeout=30, pre=open_prefix)
+        check(rc == 0 and "status: ok" in out, "control: unsecured goal planned by unsecured planner")
+
+        if a.measure > 0:
+            res = {}
+            for mode, extra, pre in (("secure", sec(ks, "hq"), prefix), ("plain", [], open_prefix)):
+                walls, lat = [], []
+                for i in range(a.measure):
+                    rc, out, err, wall = goal(extra, f"m-{mode}-{i}", timeout=30, pre=pre,
+                                              x="150", y="40", yaw="0")
+                    if rc == 0:
+                        walls.append(wall * 1000)
+                        lat.append(goal_to_status_ms(out))
+                res[mode] = (walls, lat)
+                print(f"measure {mode}: {len(walls)}/{a.measure} ok; ffrs_goal wall (start, "
+                      f"discovery, request, status, path) median {statistics.median(walls):.0f} ms, "
+                      f"max {max(walls):.0f} ms; request->status median "
+                      f"{statistics.median(lat):.2f} ms, max {max(lat):.2f} ms", flush=True)
+            check(all(len(res[m][0]) == a.measure for m in res), "every measured goal planned")
+
+        planner.send_signal(signal.SIGINT)
+        try:
+            rc = planner.wait(10)
+        except subprocess.TimeoutExpired:
+            rc = None
+        check(rc == 0, f"secured planner exits cleanly on SIGINT (rc={rc})")
+    finally:
+        procs.stop_all()
+
+    if FAILURES:
+        print(f"{len(FAILURES)} failures")
+        return 1
+    print("all security tests passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

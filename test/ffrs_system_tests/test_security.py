@@ -6,7 +6,8 @@ run as processes; then:
   (a) hq's goal is planned (path received);
   (b) a participant without credentials gets no status, the planner logs nothing for it;
   (c) an hq identity signed by the foreign CA: no status, nothing logged;
-  (d) a robot identity (shooter) may not publish plan requests or goals: its writer is refused;
+  (d) a robot identity (shooter) may not publish plan requests or goals: its topic/writer is
+      refused (Not Allowed By Security);
   (e) a tampered permissions document (one byte of the signed text) or governance document, a
       missing keystore, a key of another identity: participant creation fails with a message
       naming the file; the secured planner exits non-zero with that message;
@@ -53,18 +54,19 @@ class Procs:
                 p.kill()
 
 
-def run(args, timeout=60):
+def run(args, timeout=60, cwd=None):
     t0 = time.monotonic()
     try:
-        r = subprocess.run(args, capture_output=True, text=True, timeout=timeout)
+        r = subprocess.run(args, capture_output=True, text=True, timeout=timeout, cwd=cwd)
     except subprocess.TimeoutExpired:
         return None, "", "hung (killed)", time.monotonic() - t0
     return r.returncode, r.stdout, r.stderr, time.monotonic() - t0
 
 
-def goal_to_status_ms(stdout):
-    m = re.search(r"goal to status ([0-9.]+) ms", stdout)
-    return float(m.group(1)) if m else None
+def goal_times_ms(stdout):
+    """(request written -> status received, the planner's own time) as ffrs_goal prints them."""
+    m = re.search(r"time: planner ([0-9.]+) ms .*goal to status ([0-9.]+) ms", stdout)
+    return (float(m.group(2)), float(m.group(1))) if m else (None, None)
 
 
 def wait_log(path, text, timeout):
@@ -120,11 +122,11 @@ def main():
     def sec(keystore, identity):
         return ["--keystore", keystore, "--identity", identity]
 
-    def goal(extra, gid, timeout=20, pre=prefix, x="262", y="118", yaw="-90"):
+    def goal(extra, gid, timeout=20, pre=prefix, x="262", y="118", yaw="-90", cwd=None):
         start = [] if "--goal-pose" in extra else ["--start", "20,10,90"]
         return run([dds("ffrs_goal"), "--domain", dom, "--prefix", pre, "--id", gid, "--x", x,
                     "--y", y, "--yaw", yaw, "--timeout", str(timeout)] + start + extra,
-                   timeout=timeout + 30)
+                   timeout=timeout + 30, cwd=cwd)
 
     def planner_config(name, text):
         path = log(name)
@@ -156,6 +158,8 @@ def main():
         coord = procs.start([fleet("ffrs_coordinator"), "--config", ccfg, "--domain", dom,
                              "--prefix", prefix], coord_log)
         check(wait_log(planner_log, "serving robot", 20), "secured planner starts")
+        check(wait_log(planner_log, "map accepted", 20),
+              "secured planner received hq's map (secure discovery with the map publisher)")
 
         # (a) hq's goal is planned and the path received.
         rc, out, err, _ = goal(sec(ks, "hq"), "hq-a", timeout=30)
@@ -163,6 +167,9 @@ def main():
         check(rc == 0 and "status: ok" in out and "path:" in out,
               "(a) hq's goal planned, path received")
         check("[hq-a]" in open(planner_log).read(), "(a) the planner logged hq's request")
+        # A relative keystore path is taken relative to the working directory.
+        rc, out, err, _ = goal(sec("keystore", "hq"), "hq-rel", cwd=a.work)
+        check(rc == 0 and "status: ok" in out, f"relative --keystore from the cwd works ({err.strip()})")
 
         # (b) no credentials: never discovered, never reaches the planner.
         rc, out, err, _ = goal([], "nocred-b", timeout=5)
@@ -188,10 +195,10 @@ def main():
 
         # (d) a robot identity may read statuses but not publish plan requests or goals.
         rc, out, err, _ = goal(sec(ks, "shooter"), "shooter-d", timeout=10)
-        check(rc == 1 and "dds_create_writer" in err and "plan_request" in err,
+        check(rc == 1 and "Not Allowed By Security" in err and "plan_request" in err,
               f"(d) shooter's plan request writer refused: {err.strip()}")
         rc, out, err, _ = goal(sec(ks, "shooter") + ["--goal-pose"], "shooter-d2", timeout=10)
-        check(rc == 1 and "dds_create_writer" in err and "goal_pose" in err,
+        check(rc == 1 and "Not Allowed By Security" in err and "goal_pose" in err,
               f"(d) shooter's goal_pose writer refused: {err.strip()}")
         check("shooter-d" not in open(planner_log).read(), "(d) planner logged nothing for it")
         hq_still_planned("(d)")
@@ -201,11 +208,17 @@ def main():
         shutil.rmtree(bad, ignore_errors=True)
         shutil.copytree(ks, bad)
         perm = os.path.join(bad, "hq", "permissions.p7s")
-        tamper_one_byte(perm, "<max>232")  # the domain range of hq's grant
+        tamper_one_byte(perm, "<max>230")  # the domain range of hq's grant
         rc, out, err, _ = goal(sec(bad, "hq"), "tampered-e", timeout=5)
         check(rc == 1 and perm in err and "signature does not verify" in err,
               f"(e) tampered permissions refused, naming the file: {err.strip()}")
         check("tampered-e" not in open(planner_log).read(), "(e) planner logged nothing for it")
+        # Cyclone's own check refuses it too (ffrs's file checks switched off).
+        os.environ["FFRS_DDS_SECURITY_NO_PRECHECK"] = "1"
+        rc, out, err, _ = goal(sec(bad, "hq"), "tampered-e2", timeout=5)
+        del os.environ["FFRS_DDS_SECURITY_NO_PRECHECK"]
+        check(rc == 1 and "dds_create_participant with DDS Security" in err,
+              f"(e) Cyclone itself refuses the tampered permissions: {err.strip()[-300:]}")
         gov = os.path.join(bad, "governance.p7s")
         shutil.copy(os.path.join(ks, "hq", "permissions.p7s"), perm)
         tamper_one_byte(gov, "<data_protection_kind>ENCRYPT")
@@ -216,7 +229,7 @@ def main():
         # non-zero at start-up, naming the file.
         shutil.copy(os.path.join(ks, "governance.p7s"), gov)
         pperm = os.path.join(bad, "planner", "permissions.p7s")
-        tamper_one_byte(pperm, "<max>232")
+        tamper_one_byte(pperm, "<max>230")
         bcfg = planner_config("planner_tampered.yaml",
                               f"dds: {{security: {{keystore: '{bad}', identity: planner}}}}\n")
         rc, out, err, _ = run([dds("ffrs_planner"), "--config", bcfg, "--domain", dom, "--prefix",
@@ -252,7 +265,7 @@ def main():
         print(out, err)
         check(rc == 0 and "state: planned" in out, "hq's mission planned by the secured coordinator")
         rc, out, err, _ = run(mission + sec(ks, "hose") + ["--id", "m-hose", "--timeout", "10"])
-        check(rc == 1 and "dds_create_writer" in err and "ffrs/mission" in err,
+        check(rc == 1 and "Not Allowed By Security" in err and "ffrs/mission" in err,
               f"hose robot's mission writer refused: {err.strip()}")
         rc, out, err, _ = run(mission + ["--id", "m-open", "--timeout", "5"])
         check(rc == 3 and "timeout" in out, f"unsecured mission gets no status (rc={rc})")
@@ -272,18 +285,22 @@ def main():
         if a.measure > 0:
             res = {}
             for mode, extra, pre in (("secure", sec(ks, "hq"), prefix), ("plain", [], open_prefix)):
-                walls, lat = [], []
+                walls, lat, over = [], [], []
                 for i in range(a.measure):
                     rc, out, err, wall = goal(extra, f"m-{mode}-{i}", timeout=30, pre=pre,
                                               x="150", y="40", yaw="0")
-                    if rc == 0:
+                    total, core = goal_times_ms(out)
+                    if rc == 0 and total is not None:
                         walls.append(wall * 1000)
-                        lat.append(goal_to_status_ms(out))
+                        lat.append(total)
+                        over.append(total - core)
                 res[mode] = (walls, lat)
-                print(f"measure {mode}: {len(walls)}/{a.measure} ok; ffrs_goal wall (start, "
-                      f"discovery, request, status, path) median {statistics.median(walls):.0f} ms, "
-                      f"max {max(walls):.0f} ms; request->status median "
-                      f"{statistics.median(lat):.2f} ms, max {max(lat):.2f} ms", flush=True)
+                q = lambda v, f: sorted(v)[min(len(v) - 1, int(f * len(v)))]
+                print(f"measure {mode}: {len(walls)}/{a.measure} ok; ffrs_goal process (start, "
+                      f"discovery, request, status, path) p50 {q(walls, .5):.0f} ms, max "
+                      f"{max(walls):.0f} ms; request->status p50 {q(lat, .5):.2f} ms, max "
+                      f"{max(lat):.2f} ms; minus planner time p50 {q(over, .5):.2f} ms, max "
+                      f"{max(over):.2f} ms", flush=True)
             check(all(len(res[m][0]) == a.measure for m in res), "every measured goal planned")
 
         planner.send_signal(signal.SIGINT)

@@ -50,7 +50,11 @@ dds_entity_t create_participant(dds_domainid_t domain, const SecurityConfig& sec
   std::string err;
   if (!validate_security_config(sec, "security", &err)) throw DdsError("DDS Security: " + err);
   const SecurityFiles files = security_files(sec);
-  if (!check_security_files(files, &err))
+  // FFRS_DDS_SECURITY_NO_PRECHECK=1 leaves every check to Cyclone (tests: Cyclone itself must
+  // refuse what the pre-check refuses; the error then names no file).
+  const char* no_precheck = std::getenv("FFRS_DDS_SECURITY_NO_PRECHECK");
+  const bool precheck = !(no_precheck && std::string(no_precheck) == "1");
+  if (precheck && !check_security_files(files, &err))
     throw DdsError("DDS Security, identity '" + sec.identity + "': " + err);
   Qos q(dds_create_qos(), dds_delete_qos);
   set_security_qos(q.get(), files);

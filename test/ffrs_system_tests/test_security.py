@@ -279,7 +279,10 @@ def main():
                     log("planner_open.log"))
         procs.start([dds("ffrs_map_pub"), mapfile, "--domain", dom, "--prefix", open_prefix],
                     log("map_pub_open.log"))
+        wait_log(log("planner_open.log"), "map accepted", 20)
         rc, out, err, _ = goal([], "open-1", timeout=30, pre=open_prefix)
+        if rc != 0:
+            print(out, err)
         check(rc == 0 and "status: ok" in out, "control: unsecured goal planned by unsecured planner")
 
         if a.measure > 0:

@@ -14,15 +14,19 @@ run as processes; then:
 and after each, hq's next goal is still planned. A mission from hq is planned by the secured
 coordinator, one from a robot identity or an unsecured participant is not.
 Control: the unsecured goal is planned by an unsecured planner (so (b) is not vacuous).
+On the wire (raw capture of loopback, when permitted): neither the request id nor the topic
+name of a secured goal appears in clear, while both do for an unsecured goal.
 --measure N also times N secured and N unsecured goals (discovery and request->status)."""
 import argparse
 import os
 import re
 import shutil
 import signal
+import socket
 import statistics
 import subprocess
 import sys
+import threading
 import time
 
 FAILURES = []
@@ -78,6 +82,32 @@ def wait_log(path, text, timeout):
     return False
 
 
+class LoopbackCapture:
+    """Raw capture of every packet on 'lo' (AF_PACKET; needs root or CAP_NET_RAW)."""
+
+    def __init__(self):
+        self.sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.htons(0x0003))
+        self.sock.bind(("lo", 0))
+        self.sock.settimeout(0.2)
+        self.data = []
+        self.stop = False
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+
+    def _run(self):
+        while not self.stop:
+            try:
+                self.data.append(self.sock.recv(65535))
+            except socket.timeout:
+                pass
+
+    def finish(self):
+        self.stop = True
+        self.thread.join()
+        self.sock.close()
+        return b"".join(self.data)
+
+
 def tamper_one_byte(path, needle):
     """Changes one byte of the signed text inside an S/MIME document (the signature is kept)."""
     data = open(path, "rb").read()
@@ -97,6 +127,8 @@ def main():
     ap.add_argument("--domain", type=int, default=50)
     ap.add_argument("--measure", type=int, default=0, help="timed goals per mode (0: none)")
     a = ap.parse_args()
+    for k in ("dds_bin", "fleet_bin", "repo", "work"):
+        setattr(a, k, os.path.abspath(getattr(a, k)))
     os.makedirs(a.work, exist_ok=True)
     dds = lambda n: os.path.join(a.dds_bin, n)
     fleet = lambda n: os.path.join(a.fleet_bin, n)
@@ -283,6 +315,25 @@ def main():
         rc, out, err, _ = goal([], "open-1", timeout=30, pre=open_prefix)
         if rc != 0:
             print(out, err)
+
+        # On the wire: a secured request's id and topic name never appear in clear.
+        try:
+            cap = LoopbackCapture()
+        except (PermissionError, OSError) as e:
+            cap = None
+            print(f"note: no raw capture on lo ({e}); wire checks not run", flush=True)
+        if cap:
+            marker = f"WIREMARK{pid}"
+            rc1, out1, _, _ = goal(sec(ks, "hq"), marker + "-secure", timeout=30)
+            rc2, out2, _, _ = goal([], marker + "-plain", timeout=30, pre=open_prefix)
+            wire = cap.finish()
+            check(rc1 == 0 and rc2 == 0, "wire check: both goals planned")
+            check((marker + "-plain").encode() in wire and f"{open_prefix}ffrs/plan_request"
+                  .encode() in wire, "wire check: the capture sees the unsecured id and topic")
+            check((marker + "-secure").encode() not in wire,
+                  "wire check: the secured request id is never in clear (data encrypted)")
+            check(f"{prefix}ffrs/plan_request".encode() not in wire,
+                  "wire check: the secured topic name is never in clear (discovery encrypted)")
         check(rc == 0 and "status: ok" in out, "control: unsecured goal planned by unsecured planner")
 
         if a.measure > 0:

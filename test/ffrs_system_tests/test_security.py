@@ -150,6 +150,11 @@ def main():
               f"make_keystore.sh --out {os.path.basename(d)} ({err.strip()[-200:]})")
     rc, _, err, _ = run([script, "--out", ks])
     check(rc == 2 and "already holds a keystore" in err, "make_keystore.sh refuses to overwrite")
+    for bad_args, what in ((["--domains", "0-231"], "within 0-230"),
+                           (["--identities", "hq bad/name"], "bad identity name"),
+                           (["--days", "x"], "positive integer")):
+        rc, _, err, _ = run([script, "--out", os.path.join(a.work, "badks")] + bad_args)
+        check(rc == 2 and what in err, f"make_keystore.sh {' '.join(bad_args)}: {err.strip()[:80]}")
 
     def sec(keystore, identity):
         return ["--keystore", keystore, "--identity", identity]

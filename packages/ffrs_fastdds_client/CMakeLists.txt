@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.16)
 project(ffrs_fastdds_client VERSION 0.1.0 LANGUAGES C CXX)
 
 # ffrs_fastdds_client: talks to the ffrs planner over Fast DDS as a ROS 2 node would (map on
-# rt/map, PlanRequest or initialpose/goal_pose, PlanStatus and Path back).
+# rt/map, PlanRequest or initialpose/goal_pose, PlanStatus and Path back), and to the fleet
+# coordinator (--mission: poses and Mission, MissionStatus and the four routes back).
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -22,7 +23,9 @@ target_compile_options(ffrs_fastdds_client_warnings INTERFACE -Wall -Wextra -Wpe
 add_library(ffrs_fastdds_client_lib STATIC
   src/client.cpp
   src/conversions.cpp
+  src/mission.cpp
   src/options.cpp
+  src/session.cpp
 )
 target_include_directories(ffrs_fastdds_client_lib PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,189 +1,36 @@
 #include "ffrs_fastdds_client/client.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <memory>
-#include <set>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <thread>
 #include <vector>
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
-
+#include "ffrs_fastdds_client/conversions.hpp"
 #include "ffrs_io/map_io.hpp"
-
 #include "ffrs_msgs/msg/PlanRequestPubSubTypes.h"
 #include "ffrs_msgs/msg/PlanStatusPubSubTypes.h"
 #include "nav_msgs/msg/PathPubSubTypes.h"
-
-#include "ffrs_fastdds_client/conversions.hpp"
+#include "session.hpp"
 
 namespace ffrs::fastdds_client {
 
 namespace {
 
-namespace fdds = eprosima::fastdds::dds;
+using namespace detail;  // NOLINT(google-build-using-namespace): Session and helpers
 namespace fm = ffrs_msgs::msg::dds_;
-using Clock = std::chrono::steady_clock;
-using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr std::uint8_t kStatusOk = 0;
 constexpr std::uint8_t kStatusAccepted = 12;  // intermediate answer: keep waiting
 constexpr double kGoalTolerance = 1e-3;       // [m]
-constexpr auto kPoll = std::chrono::milliseconds(20);
-
-eprosima::fastrtps::Duration_t to_duration(Clock::duration d) {
-  const auto ns = std::max<std::int64_t>(
-      0, std::chrono::duration_cast<std::chrono::nanoseconds>(d).count());
-  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1000000000),
-                                        static_cast<std::uint32_t>(ns % 1000000000));
-}
-
-/// One DomainParticipant with a publisher and a subscriber; deletes everything on destruction.
-class Session {
- public:
-  ~Session() {
-    if (participant_ == nullptr) return;
-    participant_->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
-  }
-
-  bool init(int domain, std::string* error) {
-    auto* factory = fdds::DomainParticipantFactory::get_instance();
-    // Applies FASTRTPS_DEFAULT_PROFILES_FILE (the loopback profile on test machines) to the
-    // default participant QoS; the transports come from there only.
-    factory->load_profiles();
-    fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
-    qos.name("ffrs_fastdds_client");
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
-    if (participant_ == nullptr) {
-      *error = "cannot create a Fast DDS participant on domain " + std::to_string(domain);
-      return false;
-    }
-    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    if (publisher_ == nullptr || subscriber_ == nullptr) {
-      *error = "cannot create a Fast DDS publisher or subscriber";
-      return false;
-    }
-    return true;
-  }
-
-  /// Topic `name` of the type of `type` (registered on first use; takes ownership of `type`).
-  fdds::Topic* topic(const std::string& name, fdds::TopicDataType* type) {
-    fdds::TypeSupport support(type);
-    const std::string type_name = support.get_type_name();
-    if (registered_.insert(type_name).second) support.register_type(participant_);
-    return participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
-  }
-
-  /// RELIABLE, KEEP_LAST `depth`, TRANSIENT_LOCAL or VOLATILE; heartbeat every 100 ms so late
-  /// joiners (also Cyclone DDS ones) get the history quickly.
-  fdds::DataWriter* writer(fdds::Topic* topic, bool transient_local, int depth) {
-    if (topic == nullptr) return nullptr;
-    fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
-    q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-    q.durability().kind =
-        transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
-    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = depth;
-    q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
-    return publisher_->create_datawriter(topic, q);
-  }
-
-  fdds::DataReader* reader(fdds::Topic* topic, bool transient_local, int depth) {
-    if (topic == nullptr) return nullptr;
-    fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-    q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-    q.durability().kind =
-        transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
-    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = depth;
-    return subscriber_->create_datareader(topic, q);
-  }
-
- private:
-  fdds::DomainParticipant* participant_ = nullptr;
-  fdds::Publisher* publisher_ = nullptr;
-  fdds::Subscriber* subscriber_ = nullptr;
-  std::set<std::string> registered_;
-};
-
-bool writer_matched(fdds::DataWriter* w) {
-  fdds::PublicationMatchedStatus st;
-  return w->get_publication_matched_status(st) == ReturnCode::RETCODE_OK && st.current_count > 0;
-}
-
-bool reader_matched(fdds::DataReader* r) {
-  fdds::SubscriptionMatchedStatus st;
-  return r->get_subscription_matched_status(st) == ReturnCode::RETCODE_OK &&
-         st.current_count > 0;
-}
-
-std::string generated_request_id() {
-  const auto stamp = now_stamp();
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), "fastdds_client/%ld/%d.%09u", static_cast<long>(getpid()),
-                static_cast<int>(stamp.sec()), static_cast<unsigned>(stamp.nanosec()));
-  return buf;
-}
-
-bool write_path_csv(const std::string& file, const nm::Path_& path, std::string* error) {
-  std::ofstream os(file);
-  if (!os) {
-    *error = "cannot write " + file;
-    return false;
-  }
-  os << "seq,x,y,yaw\n";
-  char line[160];
-  int seq = 0;
-  for (const auto& p : path.poses()) {
-    const ffrs::Pose2D q = to_pose2d(p.pose());
-    std::snprintf(line, sizeof(line), "%d,%.6f,%.6f,%.6f\n", seq++, q.x, q.y, q.yaw);
-    os << line;
-  }
-  os.flush();
-  if (!os) {
-    *error = "cannot write " + file;
-    return false;
-  }
-  return true;
-}
-
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), format, v);
-  return buf;
-}
 
 }  // namespace
 
 int run_client(const ClientOptions& o, std::ostream& out, std::ostream& err) {
   const auto t_start = Clock::now();
-  const auto deadline =
-      t_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                    o.timeout_s));
-  const char* profiles = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
-  if (profiles == nullptr || *profiles == '\0') {
-    err << "warning: FASTRTPS_DEFAULT_PROFILES_FILE is unset: Fast DDS uses its default "
-           "transports (every interface, shared memory); set it to a loopback profile such as "
-           "config/fastdds-loopback.xml on development and CI machines\n";
-  }
+  const auto deadline = after(t_start, o.timeout_s);
+  warn_if_no_profiles(err);
 
   std::string error;
   const auto map = ffrs::io::load_map_yaml(o.map_yaml, &error);
@@ -212,15 +59,14 @@ int run_client(const ClientOptions& o, std::ostream& out, std::ostream& err) {
   std::vector<std::pair<fdds::DataWriter*, std::string>> writers = {{map_writer, map_topic}};
   if (o.use_goal_pose) {
     initialpose_writer = session.writer(
-        session.topic(initialpose_topic, new gm::PoseWithCovarianceStamped_PubSubType()), false,
-        1);
+        session.topic(initialpose_topic, new gm::PoseWithCovarianceStamped_PubSubType()), false, 1);
     goal_writer =
         session.writer(session.topic(goal_topic, new gm::PoseStamped_PubSubType()), false, 10);
     writers.emplace_back(initialpose_writer, initialpose_topic);
     writers.emplace_back(goal_writer, goal_topic);
   } else {
-    request_writer = session.writer(
-        session.topic(request_topic, new fm::PlanRequest_PubSubType()), false, 1000);
+    request_writer =
+        session.writer(session.topic(request_topic, new fm::PlanRequest_PubSubType()), false, 1000);
     writers.emplace_back(request_writer, request_topic);
   }
   fdds::DataReader* status_reader =
@@ -234,8 +80,7 @@ int run_client(const ClientOptions& o, std::ostream& out, std::ostream& err) {
     }
   }
   if (status_reader == nullptr || path_reader == nullptr) {
-    err << "error: cannot create the readers on " << status_topic << " and " << path_topic
-        << "\n";
+    err << "error: cannot create the readers on " << status_topic << " and " << path_topic << "\n";
     return kExitUsage;
   }
 
@@ -288,7 +133,7 @@ int run_client(const ClientOptions& o, std::ostream& out, std::ostream& err) {
     }
   } else {
     fm::PlanRequest_ req;
-    request_id = o.request_id.empty() ? generated_request_id() : o.request_id;
+    request_id = o.request_id.empty() ? generated_id("fastdds_client") : o.request_id;
     const auto stamp = now_stamp();
     req.request_id(request_id);
     req.robot_id(o.robot_id);
@@ -347,8 +192,7 @@ int run_client(const ClientOptions& o, std::ostream& out, std::ostream& err) {
       << "smooth_ms: " << fmt("%.3f", status.smooth_ms()) << "\n"
       << "total_ms: " << fmt("%.3f", status.total_ms()) << "\n"
       << "max_curvature: " << fmt("%.6f", status.max_curvature()) << " 1/m\n"
-      << "goal_heading_error: " << fmt("%.6f", status.goal_heading_error()) << " rad"
-      << std::endl;
+      << "goal_heading_error: " << fmt("%.6f", status.goal_heading_error()) << " rad" << std::endl;
   if (status.status() != kStatusOk) return kExitPlanFailed;
 
   // The Path travels on its own topic: give it a moment to arrive, and prefer the one with the

@@ -96,4 +96,34 @@ std::string goal_pose_request_id(const bi::Time_& stamp) {
   return buf;
 }
 
+fm::Mission_ to_mission(const std::string& mission_id, const ffrs::Pose2D& target,
+                        const ffrs::Pose2D& source, bool source_has_heading, double hose_length,
+                        const bi::Time_& stamp) {
+  fm::Mission_ m;
+  m.mission_id(mission_id);
+  m.shooter_id("shooter");
+  m.hose_id("hose");
+  m.target(to_pose_stamped(target, stamp));
+  m.water_source(
+      to_pose_stamped(source_has_heading ? source : ffrs::Pose2D{source.x, source.y, 0.0}, stamp));
+  m.water_source_has_heading(source_has_heading);
+  m.hose_length(hose_length);
+  m.gap_min(0.0);
+  m.gap_max(0.0);
+  m.shooter_speed(0.0);
+  m.hose_speed(0.0);
+  return m;
+}
+
+double path_length(const nm::Path_& path) {
+  double length = 0.0;
+  const auto& poses = path.poses();
+  for (std::size_t k = 1; k < poses.size(); ++k) {
+    const auto& a = poses[k - 1].pose().position();
+    const auto& b = poses[k].pose().position();
+    length += std::hypot(b.x() - a.x(), b.y() - a.y());
+  }
+  return length;
+}
+
 }  // namespace ffrs::fastdds_client

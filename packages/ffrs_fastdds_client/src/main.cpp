@@ -1,5 +1,6 @@
-// ffrs_fastdds_client: sends a map and a planning request to the ffrs planner over Fast DDS, as a
-// ROS 2 node would, and prints the answer. See --help.
+// ffrs_fastdds_client: sends a map and a planning request to the ffrs planner, or a mission to
+// the fleet coordinator (--mission), over Fast DDS as a ROS 2 node would, and prints the answer.
+// See --help.
 #include <iostream>
 #include <string>
 
@@ -17,5 +18,6 @@ int main(int argc, char** argv) {
     std::cout << fc::usage();
     return fc::kExitOk;
   }
-  return fc::run_client(*options, std::cout, std::cerr);
+  return options->mission ? fc::run_mission(*options, std::cout, std::cerr)
+                          : fc::run_client(*options, std::cout, std::cerr);
 }

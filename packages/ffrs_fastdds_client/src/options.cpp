@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -35,47 +36,87 @@ bool parse_int(const std::string& s, long min, long max, int* v) {
 }  // namespace
 
 std::string usage() {
-  return
-      "usage: ffrs_fastdds_client --map MAP.yaml --start x,y,yaw_deg --goal x,y,yaw_deg\n"
-      "                           [--domain N] [--prefix P] [--timeout S] [--request-id ID]\n"
-      "                           [--use-goal-pose] [--path-out FILE] [--robot-id ID]\n"
-      "                           [--smoother NAME] [--time-budget S]\n"
-      "\n"
-      "Talks to the ffrs planner as a ROS 2 node would, over Fast DDS with ROS 2 names:\n"
-      "publishes the map on rt/<P>map (nav_msgs/OccupancyGrid, reliable, transient local),\n"
-      "sends a PlanRequest on rt/<P>ffrs/plan_request (or, with --use-goal-pose, the start on\n"
-      "rt/<P>initialpose and the goal on rt/<P>goal_pose, as rviz2 does), and waits for the\n"
-      "PlanStatus with the same request id on rt/<P>ffrs/plan_status and the Path on rt/<P>plan.\n"
-      "\n"
-      "  --map FILE         map_server YAML map (required)\n"
-      "  --start x,y,yaw    start pose [m, m, deg] (required)\n"
-      "  --goal x,y,yaw     goal pose [m, m, deg] (required)\n"
-      "  --domain N         DDS domain id, 0..232 (default 0)\n"
-      "  --prefix P         inserted after \"rt/\" in every topic name, e.g. \"t1/\"\n"
-      "  --timeout S        overall deadline in seconds (default 20)\n"
-      "  --request-id ID    PlanRequest id (default: generated); goal_pose answers carry\n"
-      "                     \"goal_pose/<sec>.<nanosec>\" of the goal's stamp instead\n"
-      "  --use-goal-pose    send initialpose + goal_pose instead of a PlanRequest\n"
-      "  --path-out FILE    write the received path as CSV seq,x,y,yaw\n"
-      "  --robot-id ID      PlanRequest robot id (default: the planner's robot)\n"
-      "  --smoother NAME    PlanRequest smoother: original or proposed (default: planner's)\n"
-      "  --time-budget S    PlanRequest time budget in seconds (default: planner's)\n"
-      "  --help             this text\n"
-      "\n"
-      "Output: \"status: <name>\", \"reason: ...\", \"length: ... m\", \"points: N\", and for ok\n"
-      "\"path poses: N\" and \"path ends at goal: yes|no\" (within 1e-3 m).\n"
-      "Exit code: 0 status ok with a path, 1 any other status, 2 usage or set-up error,\n"
-      "3 timeout (\"timeout: no status received\").\n"
-      "\n"
-      "Transports: the tool sets none itself. Fast DDS reads them from the XML profile named by\n"
-      "FASTRTPS_DEFAULT_PROFILES_FILE; on development and CI machines point it at the loopback\n"
-      "profile, e.g. FASTRTPS_DEFAULT_PROFILES_FILE=config/fastdds-loopback.xml (and\n"
-      "CYCLONEDDS_URI=file://$PWD/config/cyclonedds-loopback.xml for the planner). Without it\n"
-      "Fast DDS uses its default transports on every interface.\n";
+  return "usage: ffrs_fastdds_client --map MAP.yaml --start x,y,yaw_deg --goal x,y,yaw_deg\n"
+         "                           [--domain N] [--prefix P] [--timeout S] [--request-id ID]\n"
+         "                           [--use-goal-pose] [--path-out FILE] [--robot-id ID]\n"
+         "                           [--smoother NAME] [--time-budget S]\n"
+         "       ffrs_fastdds_client --mission --target x,y,yaw_deg --source x,y[,yaw_deg]\n"
+         "                           [--shooter-pose x,y,yaw_deg] [--hose-pose x,y,yaw_deg]\n"
+         "                           [--mission-id ID] [--hose-length M] [--map MAP.yaml]\n"
+         "                           [--domain N] [--prefix P] [--timeout S] [--out DIR]\n"
+         "\n"
+         "Talks to the ffrs planner (goal mode) or the fleet coordinator (--mission) as a ROS 2\n"
+         "node would, over Fast DDS with ROS 2 names.\n"
+         "\n"
+         "Goal mode: publishes the map on rt/<P>map (nav_msgs/OccupancyGrid, reliable, transient\n"
+         "local), sends a PlanRequest on rt/<P>ffrs/plan_request (or, with --use-goal-pose, the\n"
+         "start on rt/<P>initialpose and the goal on rt/<P>goal_pose, as rviz2 does), and waits "
+         "for\n"
+         "the PlanStatus with the same request id on rt/<P>ffrs/plan_status and the Path on\n"
+         "rt/<P>plan.\n"
+         "\n"
+         "  --map FILE         map_server YAML map (required)\n"
+         "  --start x,y,yaw    start pose [m, m, deg] (required)\n"
+         "  --goal x,y,yaw     goal pose [m, m, deg] (required)\n"
+         "  --request-id ID    PlanRequest id (default: generated); goal_pose answers carry\n"
+         "                     \"goal_pose/<sec>.<nanosec>\" of the goal's stamp instead\n"
+         "  --use-goal-pose    send initialpose + goal_pose instead of a PlanRequest\n"
+         "  --path-out FILE    write the received path as CSV seq,x,y,yaw\n"
+         "  --robot-id ID      PlanRequest robot id (default: the planner's robot)\n"
+         "  --smoother NAME    PlanRequest smoother: original or proposed (default: planner's)\n"
+         "  --time-budget S    PlanRequest time budget in seconds (default: planner's)\n"
+         "\n"
+         "Mission mode (--mission): publishes the map on rt/<P>map when --map is given, the "
+         "robots'\n"
+         "poses on rt/<P>shooter/pose and rt/<P>hose/pose (geometry_msgs/PoseStamped) when given,\n"
+         "then an ffrs_msgs/Mission on rt/<P>ffrs/mission (reliable, volatile); waits for the "
+         "final\n"
+         "MissionStatus with that mission id on rt/<P>ffrs/mission_status (planned, rejected or\n"
+         "superseded) and, when planned, the routes rt/<P>shooter/plan, rt/<P>hose/plan,\n"
+         "rt/<P>hose/rollback_plan and rt/<P>hose/laid_hose (nav_msgs/Path).\n"
+         "\n"
+         "  --target x,y,yaw   where the water-shooting robot stands, cannon heading [m, m, deg]\n"
+         "                     (required)\n"
+         "  --source x,y[,yaw] water source (hydrant) [m, m, deg]; without yaw the coordinator\n"
+         "                     tries several headings (required)\n"
+         "  --shooter-pose P   water-shooting robot's pose x,y,yaw [m, m, deg] (default: the one\n"
+         "                     the coordinator last received)\n"
+         "  --hose-pose P      hose-extension robot's pose x,y,yaw [m, m, deg] (same)\n"
+         "  --mission-id ID    mission id (default: generated, unique); the coordinator keeps the\n"
+         "                     last 16 statuses, so reuse no id\n"
+         "  --hose-length M    hose length [m] (default: the coordinator's, 300)\n"
+         "  --map FILE         also publish this map_server YAML map\n"
+         "  --out DIR          write the routes as shooter.csv, hose.csv, rollback.csv and\n"
+         "                     laid_hose.csv (seq,x,y,yaw in m, m, rad) into DIR (created)\n"
+         "\n"
+         "Both modes:\n"
+         "  --domain N         DDS domain id, 0..232 (default 0)\n"
+         "  --prefix P         inserted after \"rt/\" in every topic name, e.g. \"t1/\"\n"
+         "  --timeout S        overall deadline in seconds (default 20)\n"
+         "  --help             this text\n"
+         "\n"
+         "Output, goal mode: \"status: <name>\", \"reason: ...\", \"length: ... m\", \"points: "
+         "N\",\n"
+         "and for ok \"path poses: N\" and \"path ends at goal: yes|no\" (within 1e-3 m).\n"
+         "Output, mission mode: \"mission: ID\", \"state: <name>\", \"reason: ...\", \"plan time: "
+         "...\n"
+         "ms\", the route lengths and \"hose used: ... m\"; when planned one line per route and\n"
+         "\"shooter ends at target: yes|no\" (within 1e-3 m).\n"
+         "Exit code: 0 status ok with a path / mission planned with its four routes, 1 any other\n"
+         "status / mission rejected, superseded or routes missing, 2 usage or set-up error,\n"
+         "3 timeout (\"timeout: ...\").\n"
+         "\n"
+         "Transports: the tool sets none itself. Fast DDS reads them from the XML profile named "
+         "by\n"
+         "FASTRTPS_DEFAULT_PROFILES_FILE; on development and CI machines point it at the loopback\n"
+         "profile, e.g. FASTRTPS_DEFAULT_PROFILES_FILE=config/fastdds-loopback.xml (and\n"
+         "CYCLONEDDS_URI=file://$PWD/config/cyclonedds-loopback.xml for the planner and the\n"
+         "coordinator). Without it Fast DDS uses its default transports on every interface.\n";
 }
 
-bool parse_pose(const std::string& text, ffrs::Pose2D* pose, std::string* error) {
-  const auto p = ffrs::io::parse_pose_deg(text, error);
+bool parse_pose(const std::string& text, ffrs::Pose2D* pose, std::string* error,
+                bool yaw_optional) {
+  const auto p = ffrs::io::parse_pose_deg(text, error, yaw_optional);
   if (p) *pose = *p;
   return p.has_value();
 }
@@ -84,6 +125,10 @@ std::optional<ClientOptions> parse_args(int argc, const char* const* argv, std::
   ClientOptions o;
   bool have_start = false;
   bool have_goal = false;
+  bool have_target = false;
+  bool have_source = false;
+  std::vector<std::string> goal_only;     // options given that only the goal mode takes
+  std::vector<std::string> mission_only;  // options given that only the mission mode takes
   auto fail = [&](const std::string& msg) -> std::optional<ClientOptions> {
     if (error) *error = msg;
     return std::nullopt;
@@ -99,21 +144,16 @@ std::optional<ClientOptions> parse_args(int argc, const char* const* argv, std::
     std::string perr;
     if (arg == "--help" || arg == "-h") {
       o.help = true;
+    } else if (arg == "--mission") {
+      o.mission = true;
     } else if (arg == "--use-goal-pose") {
       o.use_goal_pose = true;
-    } else if (arg == "--map" || arg == "--start" || arg == "--goal" || arg == "--domain" ||
-               arg == "--prefix" || arg == "--timeout" || arg == "--request-id" ||
-               arg == "--path-out" || arg == "--robot-id" || arg == "--smoother" ||
-               arg == "--time-budget") {
+      goal_only.push_back(arg);
+    } else if (arg == "--map" || arg == "--domain" || arg == "--prefix" || arg == "--timeout") {
       if (!value(&v)) return fail(arg + " needs a value");
       if (arg == "--map") {
         o.map_yaml = v;
-      } else if (arg == "--start") {
-        if (!parse_pose(v, &o.start, &perr)) return fail("--start: " + perr);
-        have_start = true;
-      } else if (arg == "--goal") {
-        if (!parse_pose(v, &o.goal, &perr)) return fail("--goal: " + perr);
-        have_goal = true;
+        if (v.empty()) return fail("--map: empty file name");
       } else if (arg == "--domain") {
         if (!parse_int(v, 0, 232, &o.domain)) return fail("--domain: expected 0..232");
       } else if (arg == "--prefix") {
@@ -122,6 +162,18 @@ std::optional<ClientOptions> parse_args(int argc, const char* const* argv, std::
         if (!parse_double(v, &o.timeout_s) || o.timeout_s <= 0.0 || o.timeout_s > 86400.0) {
           return fail("--timeout: expected seconds in (0, 86400]");
         }
+      }
+    } else if (arg == "--start" || arg == "--goal" || arg == "--request-id" ||
+               arg == "--path-out" || arg == "--robot-id" || arg == "--smoother" ||
+               arg == "--time-budget") {
+      if (!value(&v)) return fail(arg + " needs a value");
+      goal_only.push_back(arg);
+      if (arg == "--start") {
+        if (!parse_pose(v, &o.start, &perr)) return fail("--start: " + perr);
+        have_start = true;
+      } else if (arg == "--goal") {
+        if (!parse_pose(v, &o.goal, &perr)) return fail("--goal: " + perr);
+        have_goal = true;
       } else if (arg == "--request-id") {
         o.request_id = v;
       } else if (arg == "--path-out") {
@@ -133,17 +185,56 @@ std::optional<ClientOptions> parse_args(int argc, const char* const* argv, std::
       } else if (arg == "--time-budget") {
         if (!parse_double(v, &o.time_budget_s)) return fail("--time-budget: expected seconds");
       }
+    } else if (arg == "--target" || arg == "--source" || arg == "--shooter-pose" ||
+               arg == "--hose-pose" || arg == "--mission-id" || arg == "--hose-length" ||
+               arg == "--out") {
+      if (!value(&v)) return fail(arg + " needs a value");
+      mission_only.push_back(arg);
+      ffrs::Pose2D p;
+      if (arg == "--target") {
+        if (!parse_pose(v, &o.m.target, &perr)) return fail("--target: " + perr);
+        have_target = true;
+      } else if (arg == "--source") {
+        if (!parse_pose(v, &o.m.source, &perr, true)) return fail("--source: " + perr);
+        o.m.source_has_heading = std::count(v.begin(), v.end(), ',') == 2;
+        have_source = true;
+      } else if (arg == "--shooter-pose") {
+        if (!parse_pose(v, &p, &perr)) return fail("--shooter-pose: " + perr);
+        o.m.shooter_pose = p;
+      } else if (arg == "--hose-pose") {
+        if (!parse_pose(v, &p, &perr)) return fail("--hose-pose: " + perr);
+        o.m.hose_pose = p;
+      } else if (arg == "--mission-id") {
+        if (v.empty()) return fail("--mission-id: empty id");
+        o.m.mission_id = v;
+      } else if (arg == "--hose-length") {
+        if (!parse_double(v, &o.m.hose_length_m) || o.m.hose_length_m <= 0.0 ||
+            o.m.hose_length_m > 100000.0) {
+          return fail("--hose-length: expected metres in (0, 100000]");
+        }
+      } else if (arg == "--out") {
+        if (v.empty()) return fail("--out: empty folder name");
+        o.m.out_dir = v;
+      }
     } else {
       return fail("unknown argument \"" + arg + "\"");
     }
   }
   if (o.help) return o;
+  if (o.mission) {
+    if (!goal_only.empty()) return fail(goal_only.front() + " cannot be used with --mission");
+    if (!have_target) return fail("--target is required with --mission");
+    if (!have_source) return fail("--source is required with --mission");
+    return o;
+  }
+  if (!mission_only.empty()) return fail(mission_only.front() + " needs --mission");
   if (o.map_yaml.empty()) return fail("--map is required");
   if (!have_start) return fail("--start is required");
   if (!have_goal) return fail("--goal is required");
   if (o.use_goal_pose && !o.request_id.empty()) {
-    return fail("--request-id cannot be used with --use-goal-pose (the planner names the "
-                "request after the goal's stamp)");
+    return fail(
+        "--request-id cannot be used with --use-goal-pose (the planner names the "
+        "request after the goal's stamp)");
   }
   return o;
 }

@@ -1,10 +1,10 @@
 #include "fake_planner.hpp"
 
+#include <dds/dds.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
-
-#include <dds/dds.h>
 
 #include "ffrs_msgs/msg/PlanRequest.h"
 #include "ffrs_msgs/msg/PlanStatus.h"
@@ -38,8 +38,8 @@ builtin_interfaces_msg_dds__Time_ now_stamp() {
 dds_qos_t* make_qos(bool transient_local, int32_t depth) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_durability(q, transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                         : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(q,
+                      transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
   return q;
 }

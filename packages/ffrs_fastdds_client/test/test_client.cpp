@@ -13,10 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "fake_planner.hpp"
 #include "ffrs_core/grid_map.hpp"
 #include "ffrs_io/map_io.hpp"
-
-#include "fake_planner.hpp"
 
 namespace {
 
@@ -73,9 +72,9 @@ TestMap write_test_map(const std::string& name) {
   const int w = 6;
   const int h = 4;
   std::vector<std::uint8_t> cells(w * h, 0);
-  cells[5] = 1;           // (5, 0)
-  cells[3 * w + 0] = 1;   // (0, 3)
-  cells[3 * w + 1] = 1;   // (1, 3)
+  cells[5] = 1;          // (5, 0)
+  cells[3 * w + 0] = 1;  // (0, 3)
+  cells[3 * w + 1] = 1;  // (1, 3)
   std::string error;
   const auto map = ffrs::GridMap::create(w, h, 0.5, {1.0, -2.0}, cells, &error);
   EXPECT_TRUE(map) << error;
@@ -88,8 +87,8 @@ TestMap write_test_map(const std::string& name) {
 }
 
 std::vector<std::string> base_args(const TestMap& map, int domain, const std::string& prefix) {
-  return {"--map", map.yaml, "--domain", std::to_string(domain), "--prefix", prefix,
-          "--start", "1.5,-1.5,0", "--goal", "3.5,0.5,90", "--timeout", "15"};
+  return {"--map",   map.yaml,     "--domain", std::to_string(domain), "--prefix",  prefix,
+          "--start", "1.5,-1.5,0", "--goal",   "3.5,0.5,90",           "--timeout", "15"};
 }
 
 TEST(ClientFakePlanner, PlanRequestRoundTrip) {
@@ -240,6 +239,35 @@ TEST(ClientFakePlanner, BadArgumentsAndMissingMap) {
   r = run_client({"--help"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "FASTRTPS_DEFAULT_PROFILES_FILE")) << r.output;
+}
+
+// Mission mode without a coordinator: a clear timeout within the deadline, and bad input
+// (missing map, bad arguments) refused before any DDS traffic.
+TEST(ClientMission, TimeoutWithoutCoordinator) {
+  require_loopback_env();
+  const auto r = run_client({"--mission", "--target", "10,5,0", "--source", "1,1", "--domain", "45",
+                             "--prefix", "nocoord/", "--timeout", "1"});
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(contains(r.output, "timeout: no coordinator found\n")) << r.output;
+  EXPECT_TRUE(contains(r.output, "no coordinator subscribed to rt/nocoord/ffrs/mission"))
+      << r.output;
+  EXPECT_LT(r.seconds, 5.0);
+}
+
+TEST(ClientMission, BadInput) {
+  require_loopback_env();
+  auto r = run_client({"--mission", "--target", "10,5,0", "--source", "1,1", "--map",
+                       "/nonexistent/map.yaml", "--domain", "45", "--timeout", "1"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "cannot load map")) << r.output;
+  r = run_client({"--mission", "--target", "10,5", "--source", "1,1"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--target")) << r.output;
+  EXPECT_TRUE(contains(r.output, "usage:")) << r.output;
+  r = run_client({"--mission", "--target", "10,5,0", "--source", "1,1", "--out",
+                  "/proc/ffrs_no_such_dir/out", "--domain", "45", "--timeout", "1"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "cannot create the output folder")) << r.output;
 }
 
 }  // namespace

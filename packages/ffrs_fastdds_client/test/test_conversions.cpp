@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "ffrs_core/grid_map.hpp"
@@ -87,6 +88,50 @@ TEST(Conversions, GoalPoseRequestIdUsesTheStamp) {
   t.sec(-1);
   t.nanosec(123456789);
   EXPECT_EQ(fc::goal_pose_request_id(t), "goal_pose/-1.123456789");
+}
+
+TEST(Conversions, MissionMessage) {
+  fc::bi::Time_ t;
+  t.sec(1700000000);
+  t.nanosec(7);
+  const auto m =
+      fc::to_mission("m1", {170.0, 70.0, ffrs::kPi / 4.0}, {35.0, 10.0, 1.0}, false, 50.0, t);
+  EXPECT_EQ(m.mission_id(), "m1");
+  EXPECT_EQ(m.shooter_id(), "shooter");
+  EXPECT_EQ(m.hose_id(), "hose");
+  EXPECT_EQ(m.target().header().frame_id(), "map");
+  EXPECT_EQ(m.target().header().stamp().sec(), 1700000000);
+  EXPECT_EQ(m.target().header().stamp().nanosec(), 7u);
+  EXPECT_EQ(m.target().pose().position().x(), 170.0);
+  EXPECT_EQ(m.target().pose().position().y(), 70.0);
+  EXPECT_NEAR(fc::quaternion_to_yaw(m.target().pose().orientation()), ffrs::kPi / 4.0, 1e-12);
+  EXPECT_EQ(m.water_source().pose().position().x(), 35.0);
+  EXPECT_EQ(m.water_source().pose().position().y(), 10.0);
+  EXPECT_FALSE(m.water_source_has_heading());
+  // Without a heading the source's orientation is the identity (a valid quaternion).
+  EXPECT_EQ(m.water_source().pose().orientation().w(), 1.0);
+  EXPECT_EQ(m.hose_length(), 50.0);
+  EXPECT_EQ(m.gap_min(), 0.0);
+  EXPECT_EQ(m.gap_max(), 0.0);
+  EXPECT_EQ(m.shooter_speed(), 0.0);
+  EXPECT_EQ(m.hose_speed(), 0.0);
+  const auto h = fc::to_mission("m2", {0, 0, 0}, {1.0, 2.0, -ffrs::kPi / 2.0}, true, 0.0, t);
+  EXPECT_TRUE(h.water_source_has_heading());
+  EXPECT_NEAR(fc::quaternion_to_yaw(h.water_source().pose().orientation()), -ffrs::kPi / 2.0,
+              1e-12);
+  EXPECT_EQ(h.hose_length(), 0.0);
+}
+
+TEST(Conversions, PathLength) {
+  fc::nm::Path_ p;
+  EXPECT_EQ(fc::path_length(p), 0.0);
+  const auto stamp = fc::now_stamp();
+  std::vector<fc::gm::PoseStamped_> poses;
+  for (const auto& xy : {std::pair{0.0, 0.0}, std::pair{3.0, 4.0}, std::pair{3.0, 5.5}}) {
+    poses.push_back(fc::to_pose_stamped({xy.first, xy.second, 0.0}, stamp));
+  }
+  p.poses(poses);
+  EXPECT_NEAR(fc::path_length(p), 6.5, 1e-12);
 }
 
 TEST(Conversions, NowStampIsPlausible) {

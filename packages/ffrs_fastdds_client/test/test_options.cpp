@@ -1,6 +1,7 @@
 // Command-line parsing of ffrs_fastdds_client.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,11 +30,12 @@ TEST(Options, PoseParsingTakesDegrees) {
 
 TEST(Options, FullCommandLine) {
   std::string error;
-  const auto o = parse({"--map", "m.yaml", "--start", "1,2,0", "--goal", "3,4,180", "--domain",
-                        "42", "--prefix", "t1/", "--timeout", "2.5", "--request-id", "r1",
-                        "--path-out", "p.csv", "--robot-id", "truck", "--smoother", "proposed",
-                        "--time-budget", "1.5"},
-                       &error);
+  const auto o =
+      parse({"--map",        "m.yaml",   "--start",       "1,2,0", "--goal",     "3,4,180",
+             "--domain",     "42",       "--prefix",      "t1/",   "--timeout",  "2.5",
+             "--request-id", "r1",       "--path-out",    "p.csv", "--robot-id", "truck",
+             "--smoother",   "proposed", "--time-budget", "1.5"},
+            &error);
   ASSERT_TRUE(o) << error;
   EXPECT_EQ(o->map_yaml, "m.yaml");
   EXPECT_EQ(o->start.x, 1.0);
@@ -63,22 +65,112 @@ TEST(Options, DefaultsAndErrors) {
   EXPECT_NE(error.find("--map"), std::string::npos);
   EXPECT_FALSE(parse({"--map", "m.yaml", "--goal", "3,4,0"}, &error));
   EXPECT_FALSE(parse({"--map", "m.yaml", "--start", "1,2,0"}, &error));
-  EXPECT_FALSE(parse({"--map", "m.yaml", "--start", "1,2,0", "--goal", "3,4,0", "--domain",
-                      "300"},
-                     &error));
-  EXPECT_FALSE(parse({"--map", "m.yaml", "--start", "1,2,0", "--goal", "3,4,0", "--timeout",
-                      "0"},
-                     &error));
-  EXPECT_FALSE(parse({"--map", "m.yaml", "--start", "1,2,0", "--goal", "3,4,0", "--bogus"},
-                     &error));
+  EXPECT_FALSE(
+      parse({"--map", "m.yaml", "--start", "1,2,0", "--goal", "3,4,0", "--domain", "300"}, &error));
+  EXPECT_FALSE(
+      parse({"--map", "m.yaml", "--start", "1,2,0", "--goal", "3,4,0", "--timeout", "0"}, &error));
+  EXPECT_FALSE(
+      parse({"--map", "m.yaml", "--start", "1,2,0", "--goal", "3,4,0", "--bogus"}, &error));
   EXPECT_FALSE(parse({"--map"}, &error));
-  EXPECT_FALSE(parse({"--map", "m.yaml", "--start", "1,2,0", "--goal", "3,4,0",
-                      "--use-goal-pose", "--request-id", "x"},
+  EXPECT_FALSE(parse({"--map", "m.yaml", "--start", "1,2,0", "--goal", "3,4,0", "--use-goal-pose",
+                      "--request-id", "x"},
                      &error));
   const auto help = parse({"--help"}, &error);
   ASSERT_TRUE(help);
   EXPECT_TRUE(help->help);
   EXPECT_NE(fc::usage().find("FASTRTPS_DEFAULT_PROFILES_FILE"), std::string::npos);
+}
+
+TEST(Options, MissionCommandLine) {
+  std::string error;
+  const auto o =
+      parse({"--mission", "--target",    "170,70,45", "--source",     "35,10", "--shooter-pose",
+             "20,10,90",  "--hose-pose", "20,4,-90",  "--mission-id", "m7",    "--hose-length",
+             "250.5",     "--map",       "m.yaml",    "--domain",     "44",    "--prefix",
+             "f/",        "--timeout",   "30",        "--out",        "out/m7"},
+            &error);
+  ASSERT_TRUE(o) << error;
+  EXPECT_TRUE(o->mission);
+  EXPECT_EQ(o->m.target.x, 170.0);
+  EXPECT_EQ(o->m.target.y, 70.0);
+  EXPECT_NEAR(o->m.target.yaw, ffrs::kPi / 4.0, 1e-15);
+  EXPECT_EQ(o->m.source.x, 35.0);
+  EXPECT_EQ(o->m.source.y, 10.0);
+  EXPECT_FALSE(o->m.source_has_heading);
+  ASSERT_TRUE(o->m.shooter_pose);
+  EXPECT_EQ(o->m.shooter_pose->x, 20.0);
+  EXPECT_NEAR(o->m.shooter_pose->yaw, ffrs::kPi / 2.0, 1e-15);
+  ASSERT_TRUE(o->m.hose_pose);
+  EXPECT_EQ(o->m.hose_pose->y, 4.0);
+  EXPECT_NEAR(o->m.hose_pose->yaw, -ffrs::kPi / 2.0, 1e-15);
+  EXPECT_EQ(o->m.mission_id, "m7");
+  EXPECT_EQ(o->m.hose_length_m, 250.5);
+  EXPECT_EQ(o->map_yaml, "m.yaml");
+  EXPECT_EQ(o->domain, 44);
+  EXPECT_EQ(o->prefix, "f/");
+  EXPECT_EQ(o->timeout_s, 30.0);
+  EXPECT_EQ(o->m.out_dir, "out/m7");
+}
+
+TEST(Options, MissionDefaultsAndSourceHeading) {
+  std::string error;
+  const auto o = parse({"--target", "1,2,0", "--source", "3,4,180", "--mission"}, &error);
+  ASSERT_TRUE(o) << error;
+  EXPECT_TRUE(o->mission);
+  EXPECT_TRUE(o->m.source_has_heading);
+  EXPECT_NEAR(o->m.source.yaw, ffrs::kPi, 1e-15);
+  EXPECT_FALSE(o->m.shooter_pose);
+  EXPECT_FALSE(o->m.hose_pose);
+  EXPECT_TRUE(o->m.mission_id.empty());
+  EXPECT_EQ(o->m.hose_length_m, 0.0);
+  EXPECT_TRUE(o->map_yaml.empty());  // the map is optional in mission mode
+  EXPECT_TRUE(o->m.out_dir.empty());
+  EXPECT_EQ(o->timeout_s, 20.0);
+}
+
+TEST(Options, MissionErrors) {
+  std::string error;
+  const std::vector<const char*> ok = {"--mission", "--target", "1,2,0", "--source", "3,4"};
+  auto with = [&](std::vector<const char*> extra) {
+    std::vector<const char*> a = ok;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return parse(a, &error);
+  };
+  ASSERT_TRUE(with({})) << error;
+  EXPECT_FALSE(parse({"--mission", "--source", "3,4"}, &error));
+  EXPECT_NE(error.find("--target"), std::string::npos) << error;
+  EXPECT_FALSE(parse({"--mission", "--target", "1,2,0"}, &error));
+  EXPECT_NE(error.find("--source"), std::string::npos) << error;
+  // A target needs its heading; the source may have one.
+  EXPECT_FALSE(parse({"--mission", "--target", "1,2", "--source", "3,4"}, &error));
+  EXPECT_NE(error.find("--target"), std::string::npos) << error;
+  for (const char* bad : {"3", "3,4,5,6", "nan,4", "3,x", ""}) {
+    EXPECT_FALSE(parse({"--mission", "--target", "1,2,0", "--source", bad}, &error)) << bad;
+    EXPECT_NE(error.find("--source"), std::string::npos) << error;
+  }
+  EXPECT_FALSE(with({"--shooter-pose", "1,2"}));
+  EXPECT_NE(error.find("--shooter-pose"), std::string::npos) << error;
+  EXPECT_FALSE(with({"--hose-pose", "1,2,inf"}));
+  EXPECT_NE(error.find("--hose-pose"), std::string::npos) << error;
+  for (const char* bad : {"0", "-50", "nan", "1e6", "abc"}) {
+    EXPECT_FALSE(with({"--hose-length", bad})) << bad;
+    EXPECT_NE(error.find("--hose-length"), std::string::npos) << error;
+  }
+  EXPECT_FALSE(with({"--mission-id", ""}));
+  EXPECT_FALSE(with({"--out", ""}));
+  EXPECT_FALSE(with({"--out"}));
+  EXPECT_NE(error.find("needs a value"), std::string::npos) << error;
+  // Goal-mode options are refused in mission mode, and the other way round.
+  EXPECT_FALSE(with({"--goal", "1,2,0"}));
+  EXPECT_NE(error.find("--goal cannot be used with --mission"), std::string::npos) << error;
+  EXPECT_FALSE(with({"--use-goal-pose"}));
+  EXPECT_FALSE(with({"--path-out", "p.csv"}));
+  EXPECT_FALSE(parse(
+      {"--map", "m.yaml", "--start", "1,2,0", "--goal", "3,4,0", "--target", "1,2,0"}, &error));
+  EXPECT_NE(error.find("--target needs --mission"), std::string::npos) << error;
+  EXPECT_NE(fc::usage().find("--mission --target x,y,yaw_deg --source x,y[,yaw_deg]"),
+            std::string::npos);
+  EXPECT_NE(fc::usage().find("rt/<P>ffrs/mission_status"), std::string::npos);
 }
 
 }  // namespace

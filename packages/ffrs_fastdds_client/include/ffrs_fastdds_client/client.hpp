@@ -1,7 +1,8 @@
 /**
  * @file client.hpp
- * @brief The ffrs_fastdds_client command: options and the request/answer exchange with the
- * planner over Fast DDS, with ROS 2 topic and type names.
+ * @brief The ffrs_fastdds_client command: options, the request/answer exchange with the
+ * planner (goal mode) and the mission exchange with the fleet coordinator (mission mode), over
+ * Fast DDS with ROS 2 topic and type names.
  */
 #pragma once
 
@@ -15,34 +16,50 @@ namespace ffrs::fastdds_client {
 
 /// Exit codes of the command.
 enum ExitCode : int {
-  kExitOk = 0,          ///< status ok and a path received
-  kExitPlanFailed = 1,  ///< any other status (or ok without a path)
+  kExitOk = 0,          ///< status ok and a path received; mission planned and routes received
+  kExitPlanFailed = 1,  ///< any other status (or ok without a path); mission rejected/superseded
   kExitUsage = 2,       ///< bad arguments, unreadable map, DDS set-up failure
   kExitTimeout = 3,     ///< no matching status within the timeout
 };
 
+/// @brief Options of the mission mode (--mission).
+struct MissionOptions {
+  ffrs::Pose2D target;                       ///< --target x,y,yaw_deg: shooter's stand (yaw rad)
+  ffrs::Pose2D source;                       ///< --source x,y[,yaw_deg]: water source [m, rad]
+  bool source_has_heading = false;           ///< --source was given with a yaw
+  std::optional<ffrs::Pose2D> shooter_pose;  ///< --shooter-pose: published on shooter/pose
+  std::optional<ffrs::Pose2D> hose_pose;     ///< --hose-pose: published on hose/pose
+  std::string mission_id;                    ///< --mission-id; empty: generated
+  double hose_length_m = 0.0;                ///< --hose-length [m]; 0: the coordinator's (300)
+  std::string out_dir;                       ///< --out: folder for the four route CSVs
+};
+
 /// @brief Command-line options.
 struct ClientOptions {
-  std::string map_yaml;          ///< --map: map_server YAML file
-  ffrs::Pose2D start;            ///< --start x,y,yaw_deg (yaw stored in rad)
-  ffrs::Pose2D goal;             ///< --goal x,y,yaw_deg (yaw stored in rad)
-  int domain = 0;                ///< --domain: DDS domain id
-  std::string prefix;            ///< --prefix: inserted after "rt/" in every topic name
-  double timeout_s = 20.0;       ///< --timeout: overall deadline [s]
-  std::string request_id;        ///< --request-id; empty: generated
-  std::string robot_id;          ///< --robot-id (PlanRequest only)
-  std::string smoother;          ///< --smoother (PlanRequest only)
-  double time_budget_s = 0.0;    ///< --time-budget [s] (PlanRequest only)
-  bool use_goal_pose = false;    ///< --use-goal-pose: initialpose + goal_pose instead
-  std::string path_out;          ///< --path-out: CSV seq,x,y,yaw of the received path
-  bool help = false;             ///< --help
+  bool mission = false;        ///< --mission: mission mode (fleet coordinator)
+  MissionOptions m;            ///< mission-mode options
+  std::string map_yaml;        ///< --map: map_server YAML file (optional in mission mode)
+  ffrs::Pose2D start;          ///< --start x,y,yaw_deg (yaw stored in rad)
+  ffrs::Pose2D goal;           ///< --goal x,y,yaw_deg (yaw stored in rad)
+  int domain = 0;              ///< --domain: DDS domain id
+  std::string prefix;          ///< --prefix: inserted after "rt/" in every topic name
+  double timeout_s = 20.0;     ///< --timeout: overall deadline [s]
+  std::string request_id;      ///< --request-id; empty: generated
+  std::string robot_id;        ///< --robot-id (PlanRequest only)
+  std::string smoother;        ///< --smoother (PlanRequest only)
+  double time_budget_s = 0.0;  ///< --time-budget [s] (PlanRequest only)
+  bool use_goal_pose = false;  ///< --use-goal-pose: initialpose + goal_pose instead
+  std::string path_out;        ///< --path-out: CSV seq,x,y,yaw of the received path
+  bool help = false;           ///< --help
 };
 
 /// Usage text (also documents the loopback requirement).
 std::string usage();
 
 /// Parses "x,y,yaw_deg" into a pose with yaw in radians; false on malformed or non-finite input.
-bool parse_pose(const std::string& text, ffrs::Pose2D* pose, std::string* error);
+/// With `yaw_optional`, "x,y" is accepted too (yaw 0).
+bool parse_pose(const std::string& text, ffrs::Pose2D* pose, std::string* error,
+                bool yaw_optional = false);
 
 /// Parses argv; std::nullopt and `error` set on bad arguments.
 std::optional<ClientOptions> parse_args(int argc, const char* const* argv, std::string* error);
@@ -53,5 +70,14 @@ std::optional<ClientOptions> parse_args(int argc, const char* const* argv, std::
  * @return an ExitCode
  */
 int run_client(const ClientOptions& options, std::ostream& out, std::ostream& err);
+
+/**
+ * @brief Mission mode: publishes the map (when --map is given) and the robots' poses (when
+ * given), then the Mission; waits for its final MissionStatus (planned, rejected, superseded),
+ * prints it and, when planned, receives the four routes and writes them into --out.
+ * @return an ExitCode: 0 planned with all four routes, 1 rejected, superseded or routes missing,
+ * 2 usage / set-up / output error, 3 no coordinator or no final status within the timeout
+ */
+int run_mission(const ClientOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace ffrs::fastdds_client

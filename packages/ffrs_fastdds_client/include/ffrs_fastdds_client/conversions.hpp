@@ -7,20 +7,22 @@
 #include <cstdint>
 #include <string>
 
+#include "builtin_interfaces/msg/TimePubSubTypes.h"
 #include "ffrs_core/grid_map.hpp"
 #include "ffrs_core/types.hpp"
-
-#include "builtin_interfaces/msg/TimePubSubTypes.h"
+#include "ffrs_msgs/msg/MissionPubSubTypes.h"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "geometry_msgs/msg/PoseWithCovarianceStampedPubSubTypes.h"
 #include "geometry_msgs/msg/QuaternionPubSubTypes.h"
 #include "nav_msgs/msg/OccupancyGridPubSubTypes.h"
+#include "nav_msgs/msg/PathPubSubTypes.h"
 
 namespace ffrs::fastdds_client {
 
 namespace bi = builtin_interfaces::msg::dds_;
 namespace gm = geometry_msgs::msg::dds_;
 namespace nm = nav_msgs::msg::dds_;
+namespace fm = ffrs_msgs::msg::dds_;
 
 /// Frame of every pose and map this client sends.
 inline constexpr const char* kMapFrame = "map";
@@ -60,5 +62,17 @@ nm::OccupancyGrid_ to_occupancy_grid(const ffrs::GridMap& map, const bi::Time_& 
 /// The request id the planner gives a goal received on goal_pose: "goal_pose/<sec>.<nanosec>"
 /// with the goal's header stamp, printed as "%d.%09u".
 std::string goal_pose_request_id(const bi::Time_& stamp);
+
+/**
+ * @brief The Mission message of the fleet coordinator: robots "shooter" and "hose", target and
+ * water source as map-frame PoseStamped with `stamp`, `hose_length` [m] (0: the coordinator's
+ * default); gaps and speeds 0 (the coordinator's defaults).
+ */
+fm::Mission_ to_mission(const std::string& mission_id, const ffrs::Pose2D& target,
+                        const ffrs::Pose2D& source, bool source_has_heading, double hose_length,
+                        const bi::Time_& stamp);
+
+/// Polyline length [m] of a Path (sum of the distances between consecutive poses).
+double path_length(const nm::Path_& path);
 
 }  // namespace ffrs::fastdds_client

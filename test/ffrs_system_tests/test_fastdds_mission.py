@@ -2,10 +2,12 @@
 """System test of the mission mode of ffrs_fastdds_client (Fast DDS) against the real fleet
 coordinator (Cyclone DDS) on loopback, own domain and topic prefixes.
 
-Part 1, coordinator + ffrs_map_pub: a planned mission whose four routes are received and
-checked from the client's CSVs (curvature by the bench README's discrete formula <= 0.2 1/m,
-spacing <= 1 m, no reverse, the shooter ends at the target pose, the printed lengths are those
-of the CSVs, the laid hose ends at the water source); a 50 m hose rejected with the shortfall.
+Part 1, coordinator + ffrs_map_pub: a mission before any pose rejected with the reason; a
+planned mission whose four routes are received and checked from the client's CSVs (curvature by
+the bench README's discrete formula <= 0.2 1/m, spacing <= 1 m, no reverse, the shooter ends at
+the target pose, the printed lengths are those of the CSVs, the laid hose ends at the water
+source); a 50 m hose rejected with the shortfall; a further planned mission to another target
+whose routes (not the earlier mission's, which the client receives first) are written.
 Part 2, a coordinator without a map publisher: a mission before any map is rejected with the
 reason, then the client publishes the map itself (--map) and the mission plans.
 """
@@ -188,6 +190,13 @@ def main():
         check(r is not None and r.returncode == 1 and "state: rejected" in r.stdout and
               re.search(r"^reason: hose too short by [0-9.]+ m", r.stdout, re.M) is not None,
               "f2: a 50 m hose is rejected with the shortfall, exit 1")
+
+        # A late-joining client first receives f1's routes (transient local): it must write
+        # the routes of its own mission.
+        out = os.path.join(a.work, "routes_f3")
+        r, dt = run(base + ["--prefix", pre_a, "--target", "120,15,0", "--source", "35,10",
+                            "--mission-id", "f3", "--out", out])
+        check_planned(r, out, (120.0, 15.0, 0.0), source, "mission f3 (after f1's routes)")
 
         # ---- part 2: a coordinator without a map publisher
         coord_b = start([coordinator, "--config", coord_cfg, "--domain", dom, "--prefix", pre_b],

@@ -1,0 +1,56 @@
+# ffrs_planner configuration (defaults). Every key is optional; unknown keys are rejected.
+# Units: metres, radians, seconds, 1/m for curvature.
+dds:
+  domain_id: 0            # DDS domain
+  topic_prefix: ""        # inserted after "rt/" in every topic name (test isolation)
+topics:                   # ROS 2 names without the "rt/" prefix
+  map: map                              # nav_msgs/OccupancyGrid, transient local
+  goal: goal_pose                       # geometry_msgs/PoseStamped (rviz2 "2D Goal Pose")
+  robot_pose: initialpose               # start of goal_pose requests
+  robot_pose_type: PoseWithCovarianceStamped   # or PoseStamped (e.g. a <robot>/pose topic)
+  plan_request: ffrs/plan_request       # ffrs_msgs/PlanRequest (explicit start)
+  plan: plan                            # nav_msgs/Path, transient local
+  plan_status: ffrs/plan_status         # ffrs_msgs/PlanStatus, one per request
+robot:
+  id: shooter             # robot served for goal_pose and requests without robot_id
+  frame_id: map           # poses in another frame are rejected
+  length: 3.0             # [m]
+  width: 2.0              # [m]
+  rear_overhang: 0.5      # [m] rear axle to rear edge; poses are rear-axle centres
+  kappa_max: 0.2          # [1/m] maximum curvature (5 m turning radius)
+map_limits:
+  max_cells: 50000000     # larger maps are rejected before allocation
+  occupied_threshold: 65  # [%] occupancy at or above is blocked; -1 (unknown) is blocked
+planner:
+  smooth: true
+  path_spacing: 0.5       # [m] output spacing (<= 1)
+  lead_length: 0.5        # [m] straight lead-out / lead-in where they fit
+  collision_margin: 0.15  # [m] footprint inflation during the search
+  validation_margin: 0.02 # [m] footprint inflation during validation
+  kappa_margin: 0.05      # search curvature = (1 - margin) kappa_max
+  max_heading_error: 0.1  # [rad] end segments vs the requested headings
+  fallback: true          # return a validated fallback when the smoothed path fails
+  search:
+    time_budget: 1.5      # [s]
+    max_expansions: 500000
+    heuristic_weight: 1.1
+    xy_resolution: 1.0    # [m] state bins
+    heading_bins: 72
+    step: 1.6             # [m] primitive length
+    curvature_steps: 2
+  smoother:
+    mode: proposed        # proposed | original
+    w_obstacle: 0.1
+    w_curvature: 1.0
+    w_smoothness: 0.1
+    d_max: 2.0            # [m]
+    max_iterations: 100
+    x_sat: 3.0
+qos:                      # per topic: reliability (reliable | best_effort),
+                          # durability (volatile | transient_local), depth (KEEP_LAST)
+  map: {reliability: reliable, durability: transient_local, depth: 1}
+  goal: {reliability: reliable, durability: volatile, depth: 10}
+  robot_pose: {reliability: reliable, durability: volatile, depth: 1}
+  plan_request: {reliability: reliable, durability: volatile, depth: 1000}
+  plan: {reliability: reliable, durability: transient_local, depth: 1}
+  plan_status: {reliability: reliable, durability: transient_local, depth: 1000}

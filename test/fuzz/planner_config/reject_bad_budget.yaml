@@ -1,0 +1,3 @@
+planner:
+  search:
+    time_budget: -1

@@ -1,0 +1,3 @@
+planner:
+  serach:
+    step: 1

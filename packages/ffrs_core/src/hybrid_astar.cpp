@@ -251,6 +251,8 @@ struct HybridAStar::Impl {
       for (const ArcSegment& pr : check_prims) {
         // Driving the primitive backwards: a predecessor state that reaches q going forward.
         const Pose2D r = propagate(q, pr.kappa, dir * pr.length);
+        // Outside the map a pose is never free; its bin index would not be representable.
+        if (!enc_checker->map().grid.contains(r.x, r.y)) continue;
         const std::uint64_t b = check_bin_of(r.x, r.y, r.yaw);
         if (back_bins.find(b) >= 0) continue;
         bool free = true;

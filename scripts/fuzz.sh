@@ -55,7 +55,7 @@ fi
 # starts Fast DDS, the option only keeps the settings of the two scripts alike).
 export ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-BIN="$ROOT/install-fuzz/lib/ffrs_fuzz"
+BIN="$ROOT/install-fuzz/ffrs_fuzz/lib/ffrs_fuzz"
 WORK="$ROOT/build-fuzz/fuzz-work"
 rows=()
 failed=()
@@ -102,7 +102,7 @@ echo
 printf '%-16s %-6s %12s %9s %7s %7s %7s\n' target result executions exec/s cov ft corpus
 for r in "${rows[@]}"; do echo "$r"; done
 echo "(${SECONDS_PER_TARGET} s per target; cov = edges covered, ft = libFuzzer features;"
-echo " reproduce a failure: install-fuzz/lib/ffrs_fuzz/fuzz_TARGET FILE)"
+echo " reproduce a failure: install-fuzz/ffrs_fuzz/lib/ffrs_fuzz/fuzz_TARGET FILE)"
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz: FAILED: ${failed[*]}" >&2
   exit 1

@@ -6,7 +6,8 @@
 // (within and outside their ranges).
 // Invariants (planner.hpp): never crashes, throws or hangs; a non-finite pose or invalid
 // parameters give kInvalidInput; anything but kOk has a reason; a kOk path starts exactly at the
-// start, ends exactly at the goal, is finite and passes validate_path again.
+// start, ends exactly at the goal, is finite and passes validate_path again (or is the single
+// point of a request whose start equals its goal).
 #include <cmath>
 #include <memory>
 #include <string>
@@ -104,12 +105,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FFRS_FUZZ_CHECK(!r.reason.empty(), std::string("no reason for ") + ffrs::to_string(r.status));
     return 0;
   }
-  FFRS_FUZZ_CHECK(r.path.size() >= 2, "ok path with fewer than 2 points");
+  FFRS_FUZZ_CHECK(!r.path.empty(), "ok with an empty path");
   for (const auto& p : r.path) FFRS_FUZZ_CHECK(ffrs::is_finite(p), "non-finite path point");
   const auto& a = r.path.front();
   const auto& b = r.path.back();
   FFRS_FUZZ_CHECK(std::hypot(a.x - start.x, a.y - start.y) <= 1e-6, "path does not start at start");
   FFRS_FUZZ_CHECK(std::hypot(b.x - goal.x, b.y - goal.y) <= 1e-6, "path does not end at goal");
+  if (r.path.size() == 1) {  // documented: start equals goal (within 1e-6 m and rad)
+    FFRS_FUZZ_CHECK(std::abs(ffrs::normalize_angle(goal.yaw - start.yaw)) < 1e-6,
+                    "one-point path between different poses");
+    return 0;
+  }
   FFRS_FUZZ_CHECK(r.validation.ok, "ok path with a failed validation report");
   ffrs::ValidationParams vp;
   vp.kappa_max = params.robot.kappa_max;

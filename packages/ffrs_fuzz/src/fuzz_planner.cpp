@@ -82,7 +82,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   params.search.time_budget = 0.05;
   params.search.max_expansions = 20000;
   params.smoother.max_iterations = 100;
-  if (in.byte() % 4 == 0) fuzz_params(in, &params);
+  const bool fuzzed = in.byte() % 4 == 0;
+  if (fuzzed) fuzz_params(in, &params);
   std::string perr;
   const bool params_ok = ffrs::validate(params, &perr);
 
@@ -99,6 +100,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!params_ok || !ffrs::is_finite(start) || !ffrs::is_finite(goal)) {
     FFRS_FUZZ_CHECK(r.status == ffrs::PlanStatus::kInvalidInput,
                     std::string("expected invalid_input, got ") + ffrs::to_string(r.status));
+  }
+  if (std::getenv("FFRS_FUZZ_VERBOSE")) {
+    std::fprintf(stderr, "  %dx%d cells of %g m, params %s%s, start (%g, %g, %g), goal (%g, %g, %g): %s (%s)\n",
+                 w, h, res, params_ok ? "ok" : "invalid", fuzzed ? " (fuzzed)" : "", start.x,
+                 start.y, start.yaw, goal.x, goal.y, goal.yaw, ffrs::to_string(r.status),
+                 r.reason.c_str());
   }
   ffrs::fuzz::record(r.status == ffrs::PlanStatus::kOk);
   if (r.status != ffrs::PlanStatus::kOk) {

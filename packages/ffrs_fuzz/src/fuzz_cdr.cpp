@@ -129,14 +129,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t* p = data + 1;
   const std::size_t n = size - 1;
   switch (data[0] % 5) {
-    case 0: run<nav_msgs_msg_dds__OccupancyGrid_>(nav_msgs_msg_dds__OccupancyGrid__desc, p, n); break;
-    case 1: run<geometry_msgs_msg_dds__PoseStamped_>(geometry_msgs_msg_dds__PoseStamped__desc, p, n); break;
+    case 0:
+      run<nav_msgs_msg_dds__OccupancyGrid_>(nav_msgs_msg_dds__OccupancyGrid__desc, p, n);
+      break;
+    case 1:
+      run<geometry_msgs_msg_dds__PoseStamped_>(geometry_msgs_msg_dds__PoseStamped__desc, p, n);
+      break;
     case 2:
       run<geometry_msgs_msg_dds__PoseWithCovarianceStamped_>(
           geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc, p, n);
       break;
-    case 3: run<ffrs_msgs_msg_dds__PlanRequest_>(ffrs_msgs_msg_dds__PlanRequest__desc, p, n); break;
-    case 4: run<ffrs_msgs_msg_dds__Mission_>(ffrs_msgs_msg_dds__Mission__desc, p, n); break;
+    case 3:
+      run<ffrs_msgs_msg_dds__PlanRequest_>(ffrs_msgs_msg_dds__PlanRequest__desc, p, n);
+      break;
+    case 4:
+      run<ffrs_msgs_msg_dds__Mission_>(ffrs_msgs_msg_dds__Mission__desc, p, n);
+      break;
   }
   return 0;
 }

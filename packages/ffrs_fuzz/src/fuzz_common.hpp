@@ -26,13 +26,13 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 /// Aborts with a message when `cond` is false: the invariant of the code under test is broken.
-#define FFRS_FUZZ_CHECK(cond, what)                                                   \
-  do {                                                                                \
-    if (!(cond)) {                                                                    \
-      std::fprintf(stderr, "FFRS_FUZZ_CHECK failed at %s:%d: %s (%s)\n", __FILE__, \
-                   __LINE__, #cond, std::string(what).c_str());                       \
-      std::abort();                                                                   \
-    }                                                                                 \
+#define FFRS_FUZZ_CHECK(cond, what)                                                          \
+  do {                                                                                       \
+    if (!(cond)) {                                                                           \
+      std::fprintf(stderr, "FFRS_FUZZ_CHECK failed at %s:%d: %s (%s)\n", __FILE__, __LINE__, \
+                   #cond, std::string(what).c_str());                                        \
+      std::abort();                                                                          \
+    }                                                                                        \
   } while (0)
 
 namespace ffrs::fuzz {
@@ -47,7 +47,8 @@ inline Outcome& last_outcome() {
 /// Records the outcome of the current input (true: accepted, planned, converted).
 inline void record(bool accepted) {
   last_outcome() = accepted ? Outcome::kAccepted : Outcome::kRejected;
-  if (std::getenv("FFRS_FUZZ_VERBOSE")) std::fprintf(stderr, "  -> %s\n", accepted ? "accepted" : "rejected");
+  if (std::getenv("FFRS_FUZZ_VERBOSE"))
+    std::fprintf(stderr, "  -> %s\n", accepted ? "accepted" : "rejected");
 }
 
 /// @brief Consumes fuzz bytes front to back; once they run out every value reads as zero.
@@ -84,12 +85,17 @@ class ByteReader {
   /// pattern otherwise, or a "sane" value in [lo, hi].
   double interesting_double(double lo, double hi) {
     switch (byte() % 8) {
-      case 0: return std::numeric_limits<double>::quiet_NaN();
-      case 1: return (byte() & 1) ? std::numeric_limits<double>::infinity()
-                                  : -std::numeric_limits<double>::infinity();
-      case 2: return raw<double>();
-      case 3: return (byte() & 1) ? 1e300 : -1e-300;
-      default: return fraction(lo, hi);
+      case 0:
+        return std::numeric_limits<double>::quiet_NaN();
+      case 1:
+        return (byte() & 1) ? std::numeric_limits<double>::infinity()
+                            : -std::numeric_limits<double>::infinity();
+      case 2:
+        return raw<double>();
+      case 3:
+        return (byte() & 1) ? 1e300 : -1e-300;
+      default:
+        return fraction(lo, hi);
     }
   }
 
@@ -100,8 +106,8 @@ class ByteReader {
 
   /// Up to `max_len` bytes as a string (may contain any byte but NUL).
   std::string string(std::size_t max_len) {
-    const std::size_t n = std::min<std::size_t>(range(0, static_cast<std::int64_t>(max_len)),
-                                                remaining());
+    const std::size_t n =
+        std::min<std::size_t>(range(0, static_cast<std::int64_t>(max_len)), remaining());
     std::string s(reinterpret_cast<const char*>(data_ + pos_), n);
     pos_ += n;
     for (char& c : s)

@@ -48,15 +48,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   msg.info.width = small ? static_cast<uint32_t>(in.range(0, 40)) : in.raw<uint32_t>();
   msg.info.height = small ? static_cast<uint32_t>(in.range(0, 40)) : in.raw<uint32_t>();
   switch (in.byte() % 4) {
-    case 0: msg.info.resolution = in.raw<float>(); break;
-    case 1: msg.info.resolution = static_cast<float>(in.interesting_double(-1, 5)); break;
-    default: msg.info.resolution = static_cast<float>(in.fraction(0.01, 5.0)); break;
+    case 0:
+      msg.info.resolution = in.raw<float>();
+      break;
+    case 1:
+      msg.info.resolution = static_cast<float>(in.interesting_double(-1, 5));
+      break;
+    default:
+      msg.info.resolution = static_cast<float>(in.fraction(0.01, 5.0));
+      break;
   }
   msg.info.origin = fuzz_origin(in);
   // Data length: width x height (when small enough), or anything up to 4096.
   const std::uint64_t wh = std::uint64_t{msg.info.width} * msg.info.height;
   const bool exact = in.boolean() && wh <= 4096;
-  const std::size_t n = exact ? static_cast<std::size_t>(wh) : static_cast<std::size_t>(in.range(0, 4096));
+  const std::size_t n =
+      exact ? static_cast<std::size_t>(wh) : static_cast<std::size_t>(in.range(0, 4096));
   std::vector<std::int8_t> cells(n, 0);
   const int mode = in.byte() % 3;  // 0: all free, 1: values -1/0/100, 2: raw bytes
   for (auto& c : cells) {

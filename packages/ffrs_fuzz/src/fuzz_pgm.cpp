@@ -13,14 +13,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const ffrs::Point2 origin{-3.5, 12.25};
   const double resolution = 0.5;
   std::string err_plain, err_neg;
-  const auto plain = ffrs::io::load_pgm_grid(path.string(), resolution, origin,
-                                             ffrs::io::kDefaultOccupiedThresh,
-                                             ffrs::io::kDefaultFreeThresh, false, &err_plain);
-  const auto neg = ffrs::io::load_pgm_grid(path.string(), resolution, origin,
-                                           ffrs::io::kDefaultOccupiedThresh,
-                                           ffrs::io::kDefaultFreeThresh, true, &err_neg);
-  FFRS_FUZZ_CHECK(plain.has_value() == neg.has_value(), "negate changed acceptance: " +
-                                                            err_plain + " / " + err_neg);
+  const auto plain =
+      ffrs::io::load_pgm_grid(path.string(), resolution, origin, ffrs::io::kDefaultOccupiedThresh,
+                              ffrs::io::kDefaultFreeThresh, false, &err_plain);
+  const auto neg =
+      ffrs::io::load_pgm_grid(path.string(), resolution, origin, ffrs::io::kDefaultOccupiedThresh,
+                              ffrs::io::kDefaultFreeThresh, true, &err_neg);
+  FFRS_FUZZ_CHECK(plain.has_value() == neg.has_value(),
+                  "negate changed acceptance: " + err_plain + " / " + err_neg);
   ffrs::fuzz::record(plain.has_value());
   if (!plain) {
     FFRS_FUZZ_CHECK(!err_plain.empty() && !err_neg.empty(), "failure without a reason");
@@ -32,8 +32,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                   "cell count != width x height");
   FFRS_FUZZ_CHECK(neg->width() == g.width() && neg->height() == g.height(),
                   "negate changed the size");
-  FFRS_FUZZ_CHECK(g.resolution() == resolution && g.origin().x == origin.x &&
-                      g.origin().y == origin.y,
-                  "resolution or origin not kept");
+  FFRS_FUZZ_CHECK(
+      g.resolution() == resolution && g.origin().x == origin.x && g.origin().y == origin.y,
+      "resolution or origin not kept");
   return 0;
 }

@@ -36,16 +36,36 @@ void fuzz_params(ffrs::fuzz::ByteReader& in, ffrs::PlannerParams* p) {
   const int n = static_cast<int>(in.range(0, 4));
   for (int k = 0; k < n; ++k) {
     switch (in.byte() % 10) {
-      case 0: p->search.xy_resolution = in.interesting_double(0.25, 4); break;
-      case 1: p->search.heading_bins = static_cast<int>(in.range(-1, 200)); break;
-      case 2: p->search.step = in.interesting_double(0.2, 5); break;
-      case 3: p->robot.kappa_max = in.interesting_double(0.05, 1); break;
-      case 4: p->robot.footprint.length = in.interesting_double(0.2, 8); break;
-      case 5: p->robot.footprint.width = in.interesting_double(0.2, 5); break;
-      case 6: p->path_spacing = in.interesting_double(0.05, 1); break;
-      case 7: p->smoother.max_iterations = static_cast<int>(in.range(-1, 500)); break;
-      case 8: p->collision_margin = in.interesting_double(0, 1); break;
-      case 9: p->smooth = in.boolean(); break;
+      case 0:
+        p->search.xy_resolution = in.interesting_double(0.25, 4);
+        break;
+      case 1:
+        p->search.heading_bins = static_cast<int>(in.range(-1, 200));
+        break;
+      case 2:
+        p->search.step = in.interesting_double(0.2, 5);
+        break;
+      case 3:
+        p->robot.kappa_max = in.interesting_double(0.05, 1);
+        break;
+      case 4:
+        p->robot.footprint.length = in.interesting_double(0.2, 8);
+        break;
+      case 5:
+        p->robot.footprint.width = in.interesting_double(0.2, 5);
+        break;
+      case 6:
+        p->path_spacing = in.interesting_double(0.05, 1);
+        break;
+      case 7:
+        p->smoother.max_iterations = static_cast<int>(in.range(-1, 500));
+        break;
+      case 8:
+        p->collision_margin = in.interesting_double(0, 1);
+        break;
+      case 9:
+        p->smooth = in.boolean();
+        break;
     }
   }
 }
@@ -63,8 +83,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (in.boolean()) {  // up to 8 rectangles
     const int rects = static_cast<int>(in.range(0, 8));
     for (int r = 0; r < rects; ++r) {
-      const int x0 = static_cast<int>(in.range(0, w - 1)), y0 = static_cast<int>(in.range(0, h - 1));
-      const int x1 = static_cast<int>(in.range(x0, w - 1)), y1 = static_cast<int>(in.range(y0, h - 1));
+      const int x0 = static_cast<int>(in.range(0, w - 1)),
+                y0 = static_cast<int>(in.range(0, h - 1));
+      const int x1 = static_cast<int>(in.range(x0, w - 1)),
+                y1 = static_cast<int>(in.range(y0, h - 1));
       for (int j = y0; j <= y1; ++j)
         for (int i = x0; i <= x1; ++i) cells[static_cast<std::size_t>(j) * w + i] = 1;
     }
@@ -102,10 +124,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                     std::string("expected invalid_input, got ") + ffrs::to_string(r.status));
   }
   if (std::getenv("FFRS_FUZZ_VERBOSE")) {
-    std::fprintf(stderr, "  %dx%d cells of %g m, params %s%s, start (%g, %g, %g), goal (%g, %g, %g): %s (%s)\n",
-                 w, h, res, params_ok ? "ok" : "invalid", fuzzed ? " (fuzzed)" : "", start.x,
-                 start.y, start.yaw, goal.x, goal.y, goal.yaw, ffrs::to_string(r.status),
-                 r.reason.c_str());
+    std::fprintf(
+        stderr,
+        "  %dx%d cells of %g m, params %s%s, start (%g, %g, %g), goal (%g, %g, %g): %s (%s)\n", w,
+        h, res, params_ok ? "ok" : "invalid", fuzzed ? " (fuzzed)" : "", start.x, start.y,
+        start.yaw, goal.x, goal.y, goal.yaw, ffrs::to_string(r.status), r.reason.c_str());
   }
   ffrs::fuzz::record(r.status == ffrs::PlanStatus::kOk);
   if (r.status != ffrs::PlanStatus::kOk) {

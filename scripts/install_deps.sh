@@ -4,7 +4,9 @@
 set -euo pipefail
 PKGS=(
   build-essential cmake g++ python3
-  colcon python3-colcon-cmake python3-colcon-test-result
+  colcon python3-colcon-cmake python3-colcon-test-result python3-colcon-recursive-crawl
+  python3-colcon-metadata python3-colcon-parallel-executor python3-colcon-package-selection
+  python3-colcon-output
   libyaml-cpp-dev libcli11-dev googletest libgtest-dev
   cyclonedds-dev cyclonedds-tools libfastrtps-dev libfastcdr-dev fastddsgen
   librsvg2-bin   # PNG pictures (rsvg-convert); SVG is always written

@@ -19,8 +19,13 @@ std::optional<GridMap> GridMap::create(int width, int height, double resolution,
                 std::to_string(max_cells));
   if (!std::isfinite(resolution) || resolution <= 0.0)
     return fail("map resolution must be finite and positive");
+  if (resolution < kMinResolution || resolution > kMaxResolution)
+    return fail("map resolution " + std::to_string(resolution) + " m is outside [" +
+                std::to_string(kMinResolution) + ", " + std::to_string(kMaxResolution) + "] m");
   if (!std::isfinite(origin.x) || !std::isfinite(origin.y))
     return fail("map origin must be finite");
+  if (std::abs(origin.x) > kMaxOrigin || std::abs(origin.y) > kMaxOrigin)
+    return fail("map origin is more than 1e7 m from 0");
   if (static_cast<std::int64_t>(blocked.size()) != n)
     return fail("map data has " + std::to_string(blocked.size()) + " cells, expected width*height = " +
                 std::to_string(n));

@@ -22,12 +22,19 @@ class GridMap {
  public:
   /// Largest accepted number of cells (memory guard against absurd dimensions).
   static constexpr std::int64_t kDefaultMaxCells = 100'000'000;
+  /// Accepted cell edges [m]: 1 mm to 1 km, so that cell indices of points on or near the map
+  /// stay far from integer overflow.
+  static constexpr double kMinResolution = 1e-3;
+  static constexpr double kMaxResolution = 1e3;
+  /// Largest accepted |origin.x|, |origin.y| [m] (10,000 km: any projected map frame).
+  static constexpr double kMaxOrigin = 1e7;
 
   /**
    * @brief Builds a grid from row-major cells, row 0 at the bottom (j = 0).
    * @param width, height  number of cells (> 0)
-   * @param resolution     cell edge [m] (finite, > 0)
-   * @param origin         map-frame position of the lower-left corner of cell (0, 0) [m]
+   * @param resolution     cell edge [m] in [kMinResolution, kMaxResolution]
+   * @param origin         map-frame position of the lower-left corner of cell (0, 0) [m],
+   *                       each coordinate within +-kMaxOrigin
    * @param blocked        width*height values, non-zero = occupied or unknown
    * @param error          receives a human-readable reason when the result is empty
    * @param max_cells      upper bound on width*height

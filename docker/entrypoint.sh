@@ -11,9 +11,11 @@
 #                        into the image, /opt/ffrs/install/share/ffrs_tools/maps/petrochem.yaml)
 #   FFRS_MISSION_RETRIES mission only: re-send the mission this many times (1 s apart) while
 #                        the coordinator answers "no map received yet" (start-up race; default 0)
+#   FFRS_INSTALL         merged install folder (default /opt/ffrs/install; the host test of
+#                        this script points it elsewhere)
 set -eu
 
-FFRS_INSTALL=/opt/ffrs/install
+FFRS_INSTALL=${FFRS_INSTALL:-/opt/ffrs/install}
 BIN="$FFRS_INSTALL/bin"
 DEFAULT_MAP="$FFRS_INSTALL/share/ffrs_tools/maps/petrochem.yaml"
 
@@ -85,6 +87,7 @@ if [ "$dds" -eq 1 ]; then
   fcfg=${FFRS_FASTDDS_CONFIG:-/opt/ffrs/config/fastdds-loopback.xml}
   [ -r "$fcfg" ] || die "FFRS_FASTDDS_CONFIG=$fcfg: no such readable file"
   export FASTRTPS_DEFAULT_PROFILES_FILE="$fcfg"
+  domain_msg="from the arguments/config"
   if [ -n "${FFRS_DOMAIN:-}" ]; then
     case "$FFRS_DOMAIN" in
       *[!0-9]*) die "FFRS_DOMAIN='$FFRS_DOMAIN' is not a domain id (0-232)" ;;
@@ -96,9 +99,10 @@ if [ "$dds" -eq 1 ]; then
     done
     if [ "$has_domain" -eq 0 ]; then
       set -- --domain "$FFRS_DOMAIN" "$@"
+      domain_msg=$FFRS_DOMAIN
     fi
   fi
-  echo "ffrs entrypoint: $component ($exe), CYCLONEDDS_URI=$CYCLONEDDS_URI, domain ${FFRS_DOMAIN:-from config/args}" >&2
+  echo "ffrs entrypoint: $component ($exe), CYCLONEDDS_URI=$CYCLONEDDS_URI, domain $domain_msg" >&2
 fi
 
 case "$component" in

@@ -1,0 +1,238 @@
+#!/usr/bin/env bash
+# End-to-end test of the ffrs containers with rootful podman on this machine:
+#   setup (packages, podman configuration, debootstrap base image if missing), lint (and the
+#   linter must reject a bad Dockerfile), host build of ffrs_mission/ffrs_goal if missing, image
+#   build, image checks (non-root user, every binary's libraries resolved, entrypoint help and
+#   errors), compose up on a private DDS domain, the one-shot mission service must succeed, a
+#   mission and a plan request injected from the HOST with the host-built tools, the received
+#   routes checked (docker/test/check_routes.py), compose down, nothing left running.
+# Exits 0 when every check passes, 1 with the reason otherwise (also when podman cannot run).
+# Environment: FFRS_TEST_DOMAIN (default 85), FFRS_CONTAINER_STATE (scripts/containers.sh),
+#   FFRS_TEST_WORK (default out/test_containers).
+set -euo pipefail
+
+REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$REPO"
+export FFRS_DOMAIN=${FFRS_TEST_DOMAIN:-85}
+export FFRS_COMPOSE_PROJECT=ffrstest
+WORK=${FFRS_TEST_WORK:-$REPO/out/test_containers}
+CS="$REPO/scripts/containers.sh"
+STATE=${FFRS_CONTAINER_STATE:-/var/tmp/ffrs-containers}
+# Host processes: loopback only, like every test of the repository.
+export CYCLONEDDS_URI="file://$REPO/config/cyclonedds-loopback.xml"
+export FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/config/fastdds-loopback.xml"
+
+T_START=$SECONDS
+PHASES=()
+FAILURES=()
+UP=0
+
+fail() {
+  echo "test_containers: FAIL: $*" >&2
+  FAILURES+=("$*")
+}
+check() {  # check "message" command...
+  local msg=$1
+  shift
+  if "$@"; then echo "ok: $msg"; else fail "$msg"; fi
+}
+# phase NAME command...: runs a phase, records its duration; a failing phase ends the test.
+phase() {
+  local name=$1 t0=$SECONDS rc=0
+  shift
+  echo "=== phase: $name"
+  "$@" || rc=$?
+  PHASES+=("$(printf '%-14s %4d s%s' "$name" $((SECONDS - t0)) "$([ $rc -eq 0 ] || echo '  FAILED')")")
+  if [ $rc -ne 0 ]; then
+    fail "phase '$name' failed (exit $rc)"
+    exit 1
+  fi
+}
+
+summary() {
+  local rc=$?
+  if [ "$UP" -eq 1 ]; then
+    echo "=== cleanup after failure: service logs in $WORK/logs, compose down"
+    mkdir -p "$WORK/logs"
+    "$CS" logs >"$WORK/logs/compose.log" 2>&1 || true
+    "$CS" down >/dev/null 2>&1 || true
+  fi
+  echo "=== phases"
+  printf '  %s\n' "${PHASES[@]}"
+  echo "  total          $((SECONDS - T_START)) s"
+  if [ ${#FAILURES[@]} -gt 0 ] || [ $rc -ne 0 ]; then
+    echo "test_containers: ${#FAILURES[@]} failure(s):" >&2
+    printf '  - %s\n' "${FAILURES[@]}" >&2
+    exit 1
+  fi
+  echo "test_containers: all checks passed"
+}
+trap summary EXIT
+
+p_setup() {
+  [ "$(id -u)" -eq 0 ] || command -v sudo >/dev/null ||
+    { echo "rootful podman needs root or sudo" >&2; return 1; }
+  "$CS" setup
+}
+
+p_lint() {
+  "$CS" lint || return 1
+  # The linter must be able to fail: a Dockerfile with an untagged base image and sudo.
+  local bad="$WORK/bad.Dockerfile"
+  printf 'FROM debian\nRUN sudo apt-get install -y curl\n' >"$bad"
+  if "$CS" lint "$bad" >"$WORK/bad-lint.log" 2>&1; then
+    echo "dockerfilelint accepted a bad Dockerfile ($bad)" >&2
+    return 1
+  fi
+  grep -q "Base Image Missing" "$WORK/bad-lint.log" || { echo "dockerfilelint did not name the missing tag" >&2; return 1; }
+  echo "ok: dockerfilelint rejects a bad Dockerfile"
+}
+
+HOST_MISSION="$REPO/install/ffrs_fleet/bin/ffrs_mission"
+HOST_GOAL="$REPO/install/ffrs_dds/bin/ffrs_goal"
+p_host_build() {
+  if [ -x "$HOST_MISSION" ] && [ -x "$HOST_GOAL" ]; then
+    echo "host tools present: $HOST_MISSION, $HOST_GOAL"
+    return 0
+  fi
+  scripts/install_deps.sh
+  scripts/build.sh --packages-up-to ffrs_fleet ffrs_dds
+  [ -x "$HOST_MISSION" ] && [ -x "$HOST_GOAL" ]
+}
+
+p_build() { "$CS" build; }
+
+p_image() {
+  local user size out rc
+  user=$("$CS" podman image inspect --format '{{.Config.User}}' localhost/ffrs:latest)
+  check "image runs as the non-root user ffrs (User=$user)" test "$user" = ffrs
+  out=$("$CS" podman run --rm --network none --entrypoint id localhost/ffrs:latest -u)
+  check "container processes run with uid $out (not 0)" test "$out" != 0
+  size=$("$CS" podman image inspect --format '{{.Size}}' localhost/ffrs:latest)
+  IMAGE_MB=$((size / 1000000))
+  echo "image size: $IMAGE_MB MB"
+  check "image smaller than 250 MB ($IMAGE_MB MB)" test "$IMAGE_MB" -lt 250
+  # shellcheck disable=SC2016  # expanded inside the container
+  out=$("$CS" podman run --rm --network none --entrypoint sh localhost/ffrs:latest -c \
+    'for f in /opt/ffrs/install/bin/* /opt/ffrs/install/lib/*.so*; do ldd "$f" | sed "s|^|$f: |"; done' 2>&1)
+  check "every installed binary and library resolves its shared libraries" \
+    test -z "$(echo "$out" | grep 'not found')"
+  echo "$out" | grep 'not found' || true
+  for b in ffrs_planner ffrs_coordinator ffrs_map_pub ffrs_mission ffrs_goal ffrs_echo ffrs_plan ffrs_bench; do
+    check "image has $b" grep -q "/opt/ffrs/install/bin/$b:" <<<"$out"
+  done
+  out=$("$CS" podman run --rm --network none localhost/ffrs:latest help)
+  for c in planner coordinator map-pub mission goal echo plan bench; do
+    check "entrypoint help lists '$c'" grep -qE "^  $c " <<<"$out"
+  done
+  rc=0
+  out=$("$CS" podman run --rm --network none localhost/ffrs:latest frobnicate 2>&1) || rc=$?
+  check "unknown component: exit 2 with a message (exit $rc)" \
+    test "$rc" -eq 2 -a -n "$(grep "unknown component 'frobnicate'" <<<"$out")"
+  rc=0
+  out=$("$CS" podman run --rm --network none -e FFRS_DDS_CONFIG=/nonexistent.xml \
+    localhost/ffrs:latest planner 2>&1) || rc=$?
+  check "missing DDS config: exit 2 naming the file (exit $rc)" \
+    test "$rc" -eq 2 -a -n "$(grep "/nonexistent.xml" <<<"$out")"
+  # The offline planner in the image on its built-in default map (no DDS, no network).
+  rc=0
+  out=$("$CS" podman run --rm --network none localhost/ffrs:latest plan --out /tmp/p 2>&1) || rc=$?
+  check "offline 'plan' on the image's default map exits 0 (exit $rc)" test "$rc" -eq 0
+}
+
+container_state() {
+  "$CS" podman inspect --format '{{.State.Status}} {{.State.ExitCode}}' "$1" 2>/dev/null || echo "missing -1"
+}
+
+p_up() {
+  "$CS" down >/dev/null 2>&1 || true  # leftovers of an earlier, interrupted run
+  UP=1
+  "$CS" up
+}
+
+p_oneshot() {
+  local name=${FFRS_COMPOSE_PROJECT}_mission_1 st deadline=$((SECONDS + 120)) s
+  while :; do
+    st=$(container_state "$name")
+    case "$st" in exited*) break ;; esac
+    [ $SECONDS -lt $deadline ] || { echo "mission service still '$st' after 120 s" >&2; break; }
+    sleep 1
+  done
+  "$CS" podman logs "$name" >"$WORK/mission-service.log" 2>&1 || true
+  cat "$WORK/mission-service.log"
+  check "one-shot mission service exited 0 ($st)" test "$st" = "exited 0"
+  check "one-shot mission service reports 'state: planned'" grep -q "^state: planned" "$WORK/mission-service.log"
+  for s in map_pub planner coordinator; do
+    st=$(container_state "${FFRS_COMPOSE_PROJECT}_${s}_1")
+    check "service $s is running ($st)" test "${st%% *}" = running
+    "$CS" podman logs "${FFRS_COMPOSE_PROJECT}_${s}_1" >"$WORK/$s.log" 2>&1 || true
+    check "service $s uses the loopback DDS config on domain $FFRS_DOMAIN" \
+      grep -q "CYCLONEDDS_URI=file:///opt/ffrs/config/cyclonedds-loopback.xml, domain $FFRS_DOMAIN" "$WORK/$s.log"
+  done
+}
+
+# From the host: host-built ffrs_mission against the coordinator container.
+p_host_mission() {
+  local out="$WORK/routes" rc=0 t0
+  rm -rf "$out"
+  mkdir -p "$out"
+  t0=$(date +%s%N)
+  timeout 90 "$HOST_MISSION" --domain "$FFRS_DOMAIN" --id host1 --shooter-pose 12,14,0 \
+    --hose-pose 4,14,0 --target 100,15,0 --source 10,5 --timeout 60 --out "$out" \
+    >"$WORK/host-mission.log" 2>&1 || rc=$?
+  cat "$WORK/host-mission.log"
+  echo "host mission: $((($(date +%s%N) - t0) / 1000000)) ms from start to outcome"
+  check "host mission exits 0 (exit $rc)" test "$rc" -eq 0
+  check "host mission status planned" grep -q "^state: planned" "$WORK/host-mission.log"
+  for r in shooter hose rollback laid_hose; do
+    check "route $r received" grep -q "^$r route: received" "$WORK/host-mission.log"
+  done
+  if [ ! -s "$out/shooter.csv" ] || [ ! -s "$out/hose.csv" ]; then
+    fail "shooter/hose routes missing in $out"
+    return 0
+  fi
+  check "shooter route: curvature, spacing, start, target pose" python3 docker/test/check_routes.py \
+    "$out/shooter.csv" --name shooter --start 12,14,0 --end 100,15,0
+  check "hose robot route: curvature, spacing, start, stops behind the shooter" python3 docker/test/check_routes.py \
+    "$out/hose.csv" --name hose --start 4,14,0 --behind "$out/shooter.csv"
+  check "rollback route: curvature, spacing" python3 docker/test/check_routes.py \
+    "$out/rollback.csv" --name rollback
+}
+
+# From the host: host-built ffrs_goal against the planner container.
+p_host_goal() {
+  local rc=0
+  timeout 60 "$HOST_GOAL" --domain "$FFRS_DOMAIN" --x 262 --y 118 --yaw -90 --start 20,10,90 \
+    --timeout 30 --path-out "$WORK/plan.csv" >"$WORK/host-goal.log" 2>&1 || rc=$?
+  cat "$WORK/host-goal.log"
+  check "host plan request exits 0 (exit $rc)" test "$rc" -eq 0
+  check "host plan request: status ok" grep -q "^status: ok" "$WORK/host-goal.log"
+  [ -s "$WORK/plan.csv" ] || { fail "planner path not written to $WORK/plan.csv"; return 0; }
+  check "planner path: curvature, spacing, start, goal pose" python3 docker/test/check_routes.py \
+    "$WORK/plan.csv" --name plan --start 20,10,90 --end 262,118,-90
+}
+
+p_down() {
+  "$CS" down
+  UP=0
+  local left
+  left=$("$CS" podman ps -a --format '{{.Names}}' --filter "label=com.docker.compose.project=$FFRS_COMPOSE_PROJECT")
+  check "no container of project $FFRS_COMPOSE_PROJECT left" test -z "$left"
+  check "podman system service stopped (no pid file)" test ! -e "$STATE/podman-service.pid"
+  check "no podman system service on $STATE/podman.sock" \
+    test -z "$(pgrep -f "system service --time=0 unix://$STATE/podman.sock" || true)"
+  check "no container monitor (conmon) of this storage left" \
+    test -z "$(pgrep -f "conmon .*$STATE/storage" || true)"
+}
+
+mkdir -p "$WORK"
+phase setup p_setup
+phase lint p_lint
+phase host-build p_host_build
+phase image-build p_build
+phase image-checks p_image
+phase compose-up p_up
+phase one-shot p_oneshot
+phase host-mission p_host_mission
+phase host-plan p_host_goal
+phase compose-down p_down

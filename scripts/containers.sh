@@ -24,8 +24,9 @@ IMAGE=localhost/ffrs:latest
 BASE_IMAGE=localhost/bookworm-base
 COMPOSE_FILE="$REPO/docker/compose.yaml"
 DOCKERFILELINT_VERSION=1.8.0
-SOCK="$STATE/podman.sock"
-SERVICE_PID="$STATE/podman-service.pid"
+# One podman API service per compose project (started and stopped around each compose command).
+SOCK="$STATE/podman-$PROJECT.sock"
+SERVICE_PID="$STATE/podman-$PROJECT.pid"
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"; }
 log() { echo "containers.sh: $*" >&2; }
@@ -183,8 +184,8 @@ cmd_build() {
   log "podman build $IMAGE (FFRS_JOBS=${FFRS_JOBS:-2})"
   pm build --pull=never --network host --build-arg "FFRS_JOBS=${FFRS_JOBS:-2}" \
     -t "$IMAGE" -f "$REPO/docker/Dockerfile" "$REPO" || die "podman build failed"
-  # Intermediate build-stage images are kept as cache; dangling ones from older builds go.
-  pm image prune -f >/dev/null || true
+  # The build stage's layers stay in the storage as the cache of the next build (untagged;
+  # 'scripts/containers.sh podman image prune' would remove them).
   log "built $IMAGE: $(pm image inspect --format '{{.Size}}' "$IMAGE" | awk '{printf "%.1f MB", $1 / 1e6}')"
 }
 
@@ -196,7 +197,7 @@ service_start() {
   rm -f "$SOCK"
   $SUDO env CONTAINERS_CONF="$CONTAINERS_CONF" CONTAINERS_STORAGE_CONF="$CONTAINERS_STORAGE_CONF" \
     podman --tmpdir "$STATE/tmp" system service --time=0 "unix://$SOCK" \
-    >"$STATE/podman-service.log" 2>&1 &
+    >"$STATE/podman-$PROJECT.log" 2>&1 &
   echo $! >"$SERVICE_PID"
   local n=0
   while [ "$n" -lt 100 ]; do
@@ -206,7 +207,7 @@ service_start() {
     n=$((n + 1))
   done
   service_stop
-  die "podman system service did not come up on $SOCK: $(tail -3 "$STATE/podman-service.log")"
+  die "podman system service did not come up on $SOCK: $(tail -3 "$STATE/podman-$PROJECT.log")"
 }
 
 service_stop() {

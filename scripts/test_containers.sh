@@ -218,9 +218,9 @@ p_down() {
   local left
   left=$("$CS" podman ps -a --format '{{.Names}}' --filter "label=com.docker.compose.project=$FFRS_COMPOSE_PROJECT")
   check "no container of project $FFRS_COMPOSE_PROJECT left" test -z "$left"
-  check "podman system service stopped (no pid file)" test ! -e "$STATE/podman-service.pid"
-  check "no podman system service on $STATE/podman.sock" \
-    test -z "$(pgrep -f "system service --time=0 unix://$STATE/podman.sock" || true)"
+  check "podman system service stopped (no pid file)" test ! -e "$STATE/podman-$FFRS_COMPOSE_PROJECT.pid"
+  check "no podman system service on $STATE/podman-$FFRS_COMPOSE_PROJECT.sock" \
+    test -z "$(pgrep -f "system service --time=0 unix://$STATE/podman-$FFRS_COMPOSE_PROJECT.sock" || true)"
   check "no container monitor (conmon) of this storage left" \
     test -z "$(pgrep -f "conmon .*$STATE/storage" || true)"
 }

@@ -162,6 +162,9 @@ p_oneshot() {
   cat "$WORK/mission-service.log"
   check "one-shot mission service exited 0 ($st)" test "$st" = "exited 0"
   check "one-shot mission service reports 'state: planned'" grep -q "^state: planned" "$WORK/mission-service.log"
+  # What the compose-down phase must find gone: the container monitors of this storage.
+  check "container monitors (conmon) of this storage are running" \
+    test -n "$(pgrep -f "conmon .*$STATE/storage" || true)"
   for s in map_pub planner coordinator; do
     st=$(container_state "${FFRS_COMPOSE_PROJECT}_${s}_1")
     check "service $s is running ($st)" test "${st%% *}" = running

@@ -45,8 +45,13 @@ stop_all() {
   PIDS=()
 }
 if [ "$MODE" = containers ]; then
+  # The image (rootful podman; scripts/containers.sh), then the three components as containers
+  # on host networking; the mission comes from this host as below (not the compose file's
+  # one-shot mission service).
+  scripts/containers.sh setup
+  scripts/containers.sh build
   trap 'scripts/containers.sh down >/dev/null 2>&1 || true' EXIT
-  FFRS_DOMAIN=$DOMAIN FFRS_NO_DEMO_MISSION=1 scripts/containers.sh up
+  FFRS_DOMAIN=$DOMAIN scripts/containers.sh up map_pub planner coordinator
 else
   trap stop_all EXIT
   ffrs_map_pub config/maps/petrochem.yaml --domain "$DOMAIN" >"$OUT/map_pub.log" 2>&1 &

@@ -20,6 +20,16 @@ TEST(GridMap, RejectsBadInput) {
   EXPECT_FALSE(GridMap::create(100000, 100000, 1.0, {0, 0}, {}, &err));
   EXPECT_NE(err.find("limit"), std::string::npos);
   EXPECT_TRUE(GridMap::create(2, 2, 0.5, {1, 2}, std::vector<std::uint8_t>(4), &err));
+  // Cell edges outside [1 mm, 1 km] and origins beyond 1e7 m (index overflow guards).
+  const std::vector<std::uint8_t> four(4);
+  EXPECT_FALSE(GridMap::create(2, 2, 1e-320, {1e308, 1e308}, four, &err));
+  EXPECT_NE(err.find("resolution"), std::string::npos) << err;
+  EXPECT_FALSE(GridMap::create(2, 2, 5e-4, {0, 0}, four, &err));
+  EXPECT_FALSE(GridMap::create(2, 2, 2e3, {0, 0}, four, &err));
+  EXPECT_FALSE(GridMap::create(2, 2, 1.0, {0, -2e7}, four, &err));
+  EXPECT_NE(err.find("origin"), std::string::npos) << err;
+  EXPECT_TRUE(GridMap::create(2, 2, 1e-3, {-1e7, 1e7}, four, &err)) << err;
+  EXPECT_TRUE(GridMap::create(2, 2, 1e3, {0, 0}, four, &err)) << err;
 }
 
 TEST(DistanceField, MatchesBruteForce) {

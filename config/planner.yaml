@@ -21,6 +21,8 @@ robot:
 map_limits:
   max_cells: 50000000     # larger maps are rejected before allocation
   occupied_threshold: 65  # [%] occupancy at or above is blocked; -1 (unknown) is blocked
+  max_memory_mib: 1024    # [MiB] maps needing more (about 48 bytes per cell) are rejected
+                          # before allocation
 planner:
   smooth: true
   path_spacing: 0.5       # [m] output spacing (<= 1)

@@ -41,13 +41,13 @@ target_link_libraries(ffrs_dds
   PRIVATE $<BUILD_INTERFACE:ffrs_dds_warnings>)
 target_link_libraries(ffrs_dds PUBLIC ${FFRS_YAML})
 
-foreach(tool ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench)
+foreach(tool ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench ffrs_load)
   add_executable(${tool} src/${tool}.cpp)
   target_link_libraries(${tool} PRIVATE ffrs_dds ffrs_io::ffrs_io CLI11::CLI11 ffrs_dds_warnings)
   set_target_properties(${tool} PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
 endforeach()
 
-install(TARGETS ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench ffrs_load RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ffrs_dds EXPORT ffrs_ddsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

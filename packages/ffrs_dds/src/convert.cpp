@@ -15,10 +15,22 @@ std::optional<GridMap> grid_from_msg(const nav_msgs_msg_dds__OccupancyGrid_& msg
   const auto& info = msg.info;
   const std::int64_t w = info.width, h = info.height;
   if (w == 0 || h == 0) return fail("map width and height must be positive");
-  if (w > (1 << 30) || h > (1 << 30) || w * h > limits.max_cells) {
+  // Both limits are checked on the claimed size, before anything is allocated. The memory
+  // estimate is compared as a cell count so that it cannot overflow.
+  const double mib = 1024.0 * 1024.0;
+  if (w > (1 << 30) || h > (1 << 30) || w * h > limits.max_memory / kMapBytesPerCell) {
+    std::ostringstream os;
+    os.precision(0);
+    os << std::fixed << "map of " << w << " x " << h
+       << " cells exceeds the memory limit: it would need about "
+       << static_cast<double>(w) * static_cast<double>(h) * kMapBytesPerCell / mib
+       << " MiB, map_limits.max_memory is " << limits.max_memory / mib << " MiB";
+    return fail(os.str());
+  }
+  if (w * h > limits.max_cells) {
     std::ostringstream os;
     os << "map of " << w << " x " << h << " cells exceeds the limit of " << limits.max_cells
-       << " cells";
+       << " cells (map_limits.max_cells)";
     return fail(os.str());
   }
   if (!std::isfinite(info.resolution) || info.resolution <= 0.0f)

@@ -1,12 +1,16 @@
 // ffrs_goal: injects a goal or a plan request, waits for the planner's status and prints it
-// (status, reason, length, time). Exit code 0 for ok, 1 for any other status, 3 on timeout.
+// (status, reason, length, time). Exit code 0 for ok, 1 for any other status, 3 on timeout: no
+// status within --timeout, or every planner that was matched when the request was written has
+// disappeared (killed, crashed) before answering, so the request is lost.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <thread>
 #include <tuple>
+#include <vector>
 
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
@@ -19,6 +23,19 @@
 
 namespace {
 
+/// Instance handles of the writers matched by `reader` now.
+std::vector<dds_instance_handle_t> matched_writers(dds_entity_t reader) {
+  std::vector<dds_instance_handle_t> h(64);
+  const dds_return_t n = dds_get_matched_publications(reader, h.data(), h.size());
+  h.resize(n > 0 ? std::min<std::size_t>(static_cast<std::size_t>(n), h.size()) : 0);
+  return h;
+}
+
+/// The timeout outcome: printed like a status so that callers parse one format.
+int print_timeout(const std::string& request_id, const std::string& reason) {
+  std::printf("request: %s\nstatus: timeout\nreason: %s\n", request_id.c_str(), reason.c_str());
+  return 3;
+}
 
 }  // namespace
 
@@ -73,16 +90,13 @@ int main(int argc, char** argv) {
     const dds_entity_t path_r =
         p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, "plan"), Profile::kPlan);
     if (!ffrs::dds::wait_for_writers(status_r, 1, timeout)) {
-      std::printf("timeout: no planner found on %s\n",
-                  ros_topic(prefix, "ffrs/plan_status").c_str());
-      return 3;
+      return print_timeout(id, "no planner found on " + ros_topic(prefix, "ffrs/plan_status"));
     }
     if (!robot_pose_s.empty()) {
       const dds_entity_t w = p.writer(&geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc,
                                       ros_topic(prefix, "initialpose"), Profile::kPose);
       if (!ffrs::dds::wait_for_readers(w, 1, timeout)) {
-        std::printf("timeout: nobody reads %s\n", ros_topic(prefix, "initialpose").c_str());
-        return 3;
+        return print_timeout(id, "nobody reads " + ros_topic(prefix, "initialpose"));
       }
       geometry_msgs_msg_dds__PoseWithCovarianceStamped_ m{};
       const auto ps = ffrs::dds::pose_stamped_now(robot_pose, frame.c_str());
@@ -97,8 +111,7 @@ int main(int argc, char** argv) {
       const dds_entity_t w = p.writer(&geometry_msgs_msg_dds__PoseStamped__desc,
                                       ros_topic(prefix, "goal_pose"), Profile::kGoal);
       if (!ffrs::dds::wait_for_readers(w, 1, timeout)) {
-        std::printf("timeout: nobody reads %s\n", ros_topic(prefix, "goal_pose").c_str());
-        return 3;
+        return print_timeout(id, "nobody reads " + ros_topic(prefix, "goal_pose"));
       }
       auto m = ffrs::dds::pose_stamped_now(goal, frame.c_str());
       char buf[64];
@@ -110,8 +123,7 @@ int main(int argc, char** argv) {
       const dds_entity_t w = p.writer(&ffrs_msgs_msg_dds__PlanRequest__desc,
                                       ros_topic(prefix, "ffrs/plan_request"), Profile::kCommand);
       if (!ffrs::dds::wait_for_readers(w, 1, timeout)) {
-        std::printf("timeout: nobody reads %s\n", ros_topic(prefix, "ffrs/plan_request").c_str());
-        return 3;
+        return print_timeout(id, "nobody reads " + ros_topic(prefix, "ffrs/plan_request"));
       }
       if (request_id.empty()) {
         int32_t s;
@@ -129,6 +141,10 @@ int main(int argc, char** argv) {
       m.time_budget = time_budget;
       ffrs::dds::check(dds_write(w, &m), "dds_write plan_request");
     }
+    // The planners that can answer this request: if all of them disappear (their DDS lease
+    // expires when a process is killed), the request is lost; a planner started later never
+    // saw it (the request topic is volatile).
+    const std::vector<dds_instance_handle_t> planners = matched_writers(status_r);
     // Wait for the status of this request.
     const auto t0 = std::chrono::steady_clock::now();
     const auto end = t0 + std::chrono::duration<double>(timeout);
@@ -137,7 +153,7 @@ int main(int argc, char** argv) {
     dds_waitset_attach(ws, rc, 0);
     while (std::chrono::steady_clock::now() < end) {
       const double left = std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
-      dds_waitset_wait(ws, nullptr, 0, DDS_SECS(std::max(0.0, left)));
+      dds_waitset_wait(ws, nullptr, 0, DDS_SECS(std::min(0.2, std::max(0.0, left))));
       void* samples[16] = {};
       dds_sample_info_t infos[16];
       const dds_return_t n = dds_take(status_r, samples, infos, 16, 16);
@@ -195,9 +211,22 @@ int main(int argc, char** argv) {
         return 1;
       }
       if (n > 0) dds_return_loan(status_r, samples, n);
+      const std::vector<dds_instance_handle_t> now_matched = matched_writers(status_r);
+      const bool any_left = std::any_of(planners.begin(), planners.end(), [&](auto h) {
+        return std::find(now_matched.begin(), now_matched.end(), h) != now_matched.end();
+      });
+      if (!planners.empty() && !any_left) {
+        char why[160];
+        std::snprintf(why, sizeof why,
+                      "the planner disappeared %.1f s after the request, before answering; "
+                      "the request is lost",
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        return print_timeout(request_id, why);
+      }
     }
-    std::printf("timeout: no status for request %s within %.1f s\n", request_id.c_str(), timeout);
-    return 3;
+    char why[96];
+    std::snprintf(why, sizeof why, "no status within %.1f s", timeout);
+    return print_timeout(request_id, why);
   } catch (const ffrs::dds::DdsError& e) {
     std::fprintf(stderr, "ffrs_goal: DDS error: %s\n", e.what());
     return 1;

@@ -15,6 +15,7 @@ using namespace yaml;
 bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
                           std::string* error) {
   std::string err;
+  double max_memory_mib = static_cast<double>(cfg->map_limits.max_memory) / (1 << 20);
   std::string smoother_mode = to_string(cfg->planner.smoother.mode);
   std::string pose_type = cfg->robot_pose_type == PoseType::kPoseStamped
                               ? "PoseStamped"
@@ -46,7 +47,8 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
       {"kappa_max", number(&p.robot.kappa_max)}};
   const std::map<std::string, Setter> limit_fields{
       {"max_cells", number(&cfg->map_limits.max_cells)},
-      {"occupied_threshold", number(&cfg->map_limits.occupied_threshold)}};
+      {"occupied_threshold", number(&cfg->map_limits.occupied_threshold)},
+      {"max_memory_mib", number(&max_memory_mib)}};
   SearchParams& s = p.search;
   const std::map<std::string, Setter> search_fields{
       {"xy_resolution", number(&s.xy_resolution)},
@@ -146,6 +148,11 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
     *error = "key 'map_limits.max_cells': must be in [1, 1e9]";
     return false;
   }
+  if (!(max_memory_mib >= 1 && max_memory_mib <= 1 << 20)) {
+    *error = "key 'map_limits.max_memory_mib': must be in [1, 1048576] MiB";
+    return false;
+  }
+  cfg->map_limits.max_memory = static_cast<std::int64_t>(max_memory_mib * (1 << 20));
   if (cfg->map_limits.occupied_threshold < 1 || cfg->map_limits.occupied_threshold > 100) {
     *error = "key 'map_limits.occupied_threshold': must be in [1, 100]";
     return false;

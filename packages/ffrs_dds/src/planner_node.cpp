@@ -1,7 +1,9 @@
 #include "ffrs_dds/planner_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
 #include "ffrs_dds/convert.hpp"
@@ -56,6 +58,17 @@ bool frame_ok(const char* frame, const std::string& expected) {
 }
 
 std::string str(const char* s) { return s ? std::string(s) : std::string(); }
+
+/// [bytes] longest request_id / robot_id accepted; longer ones are rejected (the status echoes
+/// ids, and a status history of 1000 huge ids would be a memory bomb).
+constexpr std::size_t kMaxIdLength = 256;
+
+/// The first `n` bytes of a string received from outside, for messages ("..." when cut).
+std::string clip(const char* s, std::size_t n = 64) {
+  if (!s) return {};
+  const std::size_t len = std::strlen(s);
+  return len <= n ? std::string(s) : std::string(s, n) + "...";
+}
 
 }  // namespace
 
@@ -124,7 +137,7 @@ void PlannerNode::take_maps() {
     std::string err;
     if (!frame_ok(m.header.frame_id, cfg_.frame_id)) {
       publish_status("map", cfg_.robot_id, StatusCode::kBadMap,
-                     "map frame '" + str(m.header.frame_id) + "' is not '" + cfg_.frame_id + "'");
+                     "map frame '" + clip(m.header.frame_id) + "' is not '" + cfg_.frame_id + "'");
       return;
     }
     auto grid = grid_from_msg(m, cfg_.map_limits, &err);
@@ -147,7 +160,7 @@ void PlannerNode::take_poses() {
     std::string err;
     if (!frame_ok(h.frame_id, cfg_.frame_id)) {
       publish_status("pose", cfg_.robot_id, StatusCode::kInvalidInput,
-                     "robot pose in unknown frame '" + str(h.frame_id) + "'");
+                     "robot pose in unknown frame '" + clip(h.frame_id) + "'");
       return;
     }
     auto pose = pose_from_msg(p, &err);
@@ -172,7 +185,7 @@ void PlannerNode::take_goals() {
     std::snprintf(id, sizeof id, "goal_pose/%d.%09u", m.header.stamp.sec, m.header.stamp.nanosec);
     if (!frame_ok(m.header.frame_id, cfg_.frame_id)) {
       publish_status(id, cfg_.robot_id, StatusCode::kInvalidInput,
-                     "goal in unknown frame '" + str(m.header.frame_id) + "' (expected '" +
+                     "goal in unknown frame '" + clip(m.header.frame_id) + "' (expected '" +
                          cfg_.frame_id + "')");
       return;
     }
@@ -194,6 +207,20 @@ void PlannerNode::take_goals() {
 void PlannerNode::take_requests() {
   take_each<ffrs_msgs_msg_dds__PlanRequest_>(request_reader_, [&](const auto& m) {
     Request rq;
+    const std::size_t id_len = m.request_id ? std::strlen(m.request_id) : 0;
+    const std::size_t robot_len = m.robot_id ? std::strlen(m.robot_id) : 0;
+    const std::size_t smoother_len = m.smoother ? std::strlen(m.smoother) : 0;
+    if (id_len > kMaxIdLength || robot_len > kMaxIdLength || smoother_len > kMaxIdLength) {
+      // Answered under a shortened id: echoing megabytes would be the bomb itself.
+      const std::string field = id_len > kMaxIdLength      ? "request_id"
+                                : robot_len > kMaxIdLength ? "robot_id"
+                                                           : "smoother";
+      const std::size_t len = std::max({id_len, robot_len, smoother_len});
+      publish_status(clip(m.request_id), clip(m.robot_id), StatusCode::kInvalidInput,
+                     field + " is " + std::to_string(len) + " bytes long, the limit is " +
+                         std::to_string(kMaxIdLength));
+      return;
+    }
     rq.id = str(m.request_id);
     if (rq.id.empty()) rq.id = "request/" + std::to_string(++counter_);
     rq.robot = str(m.robot_id).empty() ? cfg_.robot_id : str(m.robot_id);

@@ -1,7 +1,13 @@
 #include "ffrs_fleet/coordinator_node.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -51,10 +57,13 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
       {"schedule_dt", number(&m.schedule_dt)},
       {"mission_time_budget", number(&m.mission_time_budget)},
       {"rollback_time_budget", number(&m.rollback_time_budget)}};
-  const std::map<std::string, Setter> top{
-      {"dds", section(&dds_f)},          {"topics", section(&topic_f)},
-      {"frame_id", text(&cfg->frame_id)}, {"shooter", section(&shooter_f)},
-      {"hose", section(&hose_f)},        {"mission", section(&mission_f)}};
+  const std::map<std::string, Setter> top{{"dds", section(&dds_f)},
+                                          {"topics", section(&topic_f)},
+                                          {"frame_id", text(&cfg->frame_id)},
+                                          {"shooter", section(&shooter_f)},
+                                          {"hose", section(&hose_f)},
+                                          {"mission", section(&mission_f)},
+                                          {"state_file", text(&cfg->state_file)}};
   std::string err;
   try {
     const YAML::Node root = YAML::Load(yaml_text);
@@ -110,6 +119,126 @@ bool load_coordinator_config(const std::string& path, CoordinatorConfig* cfg, st
 
 namespace {
 
+constexpr const char* kStateMagic = "ffrs_coordinator_state 1";
+/// [bytes] longest mission id accepted (ids are echoed in statuses and stored in the state).
+constexpr std::size_t kMaxMissionIdLength = 256;
+
+std::string hex(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%a", v);
+  return b;
+}
+
+void write_path_block(std::ostringstream& os, const char* name, const Path& p) {
+  os << "path " << name << ' ' << p.size() << '\n';
+  for (const Pose2D& q : p) os << hex(q.x) << ' ' << hex(q.y) << ' ' << hex(q.yaw) << '\n';
+}
+
+bool read_double(std::istream& is, double* v) {
+  std::string t;
+  if (!(is >> t)) return false;
+  char* end = nullptr;
+  *v = std::strtod(t.c_str(), &end);
+  return end && *end == '\0' && std::isfinite(*v);
+}
+
+}  // namespace
+
+bool save_published_plan(const std::string& path, const PublishedPlan& plan, std::string* error) {
+  std::ostringstream os;
+  os << kStateMagic << '\n'
+     << "mission " << plan.mission_id << '\n'
+     << "current " << (plan.current ? 1 : 0) << '\n'
+     << "stamp " << plan.sec << ' ' << plan.nanosec << '\n'
+     << "figures " << hex(plan.plan_ms) << ' ' << hex(plan.shooter_length) << ' '
+     << hex(plan.hose_route_length) << ' ' << hex(plan.rollback_length) << ' '
+     << hex(plan.hose_used) << '\n';
+  write_path_block(os, "shooter", plan.shooter);
+  write_path_block(os, "hose", plan.hose);
+  write_path_block(os, "rollback", plan.rollback);
+  write_path_block(os, "laid_hose", plan.laid_hose);
+  os << "schedule " << hex(plan.hose_start_delay) << ' ' << plan.schedule.size() << '\n';
+  for (const auto& q : plan.schedule)
+    os << hex(q.t) << ' ' << hex(q.s_shooter) << ' ' << hex(q.s_hose) << ' ' << hex(q.gap) << '\n';
+  os << "end\n";
+  const std::string text = os.str();
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    *error = "cannot write '" + tmp + "': " + std::strerror(errno);
+    return false;
+  }
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      *error = "cannot write '" + tmp + "': " + std::strerror(errno);
+      ::close(fd);
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  const bool synced = ::fsync(fd) == 0;
+  ::close(fd);
+  if (!synced || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    *error = "cannot replace '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
+std::optional<PublishedPlan> load_published_plan(const std::string& path, std::string* error) {
+  std::ifstream f(path);
+  auto fail = [&](const std::string& why) -> std::optional<PublishedPlan> {
+    *error = "state file '" + path + "': " + why;
+    return std::nullopt;
+  };
+  if (!f) return fail("cannot be read");
+  std::string line;
+  if (!std::getline(f, line) || line != kStateMagic) return fail("not an ffrs coordinator state");
+  PublishedPlan p;
+  if (!std::getline(f, line) || line.rfind("mission ", 0) != 0) return fail("no mission line");
+  p.mission_id = line.substr(8);
+  if (p.mission_id.empty() || p.mission_id.size() > kMaxMissionIdLength)
+    return fail("bad mission id");
+  std::string key;
+  int current = 0;
+  if (!(f >> key >> current) || key != "current") return fail("no current line");
+  p.current = current != 0;
+  if (!(f >> key >> p.sec >> p.nanosec) || key != "stamp") return fail("no stamp line");
+  if (!(f >> key) || key != "figures" || !read_double(f, &p.plan_ms) ||
+      !read_double(f, &p.shooter_length) || !read_double(f, &p.hose_route_length) ||
+      !read_double(f, &p.rollback_length) || !read_double(f, &p.hose_used))
+    return fail("bad figures line");
+  constexpr std::size_t kMaxPoints = 10'000'000;
+  for (auto [name, out] :
+       {std::pair{"shooter", &p.shooter}, std::pair{"hose", &p.hose},
+        std::pair{"rollback", &p.rollback}, std::pair{"laid_hose", &p.laid_hose}}) {
+    std::string which;
+    std::size_t n = 0;
+    if (!(f >> key >> which >> n) || key != "path" || which != name || n > kMaxPoints)
+      return fail(std::string("bad header of path ") + name);
+    out->resize(n);
+    for (Pose2D& q : *out)
+      if (!read_double(f, &q.x) || !read_double(f, &q.y) || !read_double(f, &q.yaw))
+        return fail(std::string("bad pose in path ") + name);
+  }
+  std::size_t n = 0;
+  if (!(f >> key) || key != "schedule" || !read_double(f, &p.hose_start_delay) || !(f >> n) ||
+      n > kMaxPoints)
+    return fail("bad schedule header");
+  p.schedule.resize(n);
+  for (auto& q : p.schedule)
+    if (!read_double(f, &q.t) || !read_double(f, &q.s_shooter) || !read_double(f, &q.s_hose) ||
+        !read_double(f, &q.gap))
+      return fail("bad schedule sample");
+  if (!(f >> key) || key != "end") return fail("truncated (no end line)");
+  return p;
+}
+
+namespace {
+
 std::string str(const char* s) { return s ? std::string(s) : std::string(); }
 
 dds::QosSpec latched(int depth) { return {true, true, depth}; }
@@ -149,9 +278,63 @@ CoordinatorNode::CoordinatorNode(const CoordinatorConfig& cfg)
     const dds_entity_t rc = dds::check(dds_create_readcondition(r, DDS_ANY_STATE), "readcondition");
     dds::check(dds_waitset_attach(waitset_, rc, r), "attach read condition");
   }
+  restore_state();
 }
 
 CoordinatorNode::~CoordinatorNode() = default;
+
+void CoordinatorNode::restore_state() {
+  if (cfg_.state_file.empty()) return;
+  if (::access(cfg_.state_file.c_str(), F_OK) != 0) {
+    std::fprintf(stderr, "ffrs_coordinator: no state file '%s' yet: starting without a plan\n",
+                 cfg_.state_file.c_str());
+    return;
+  }
+  std::string err;
+  auto p = load_published_plan(cfg_.state_file, &err);
+  if (!p) {
+    std::fprintf(stderr, "ffrs_coordinator: %s; ignored, starting without a plan\n", err.c_str());
+    return;
+  }
+  published_ = std::move(*p);
+  publish_plan(*published_);
+  if (published_->current) current_mission_ = published_->mission_id;
+  publish_status(published_->mission_id,
+                 published_->current ? MissionState::kPlanned : MissionState::kSuperseded,
+                 "restored from the state file after a restart", &*published_);
+}
+
+void CoordinatorNode::save_state() {
+  if (cfg_.state_file.empty() || !published_) return;
+  std::string err;
+  if (!save_published_plan(cfg_.state_file, *published_, &err))
+    std::fprintf(stderr, "ffrs_coordinator: state not saved: %s\n", err.c_str());
+}
+
+void CoordinatorNode::publish_plan(const PublishedPlan& p) {
+  auto write_path = [&](dds_entity_t w, const Path& path) {
+    std::vector<geometry_msgs_msg_dds__PoseStamped_> storage;
+    nav_msgs_msg_dds__Path_ msg;
+    dds::path_to_msg(path, cfg_.frame_id.c_str(), p.sec, p.nanosec, &storage, &msg);
+    dds_write(w, &msg);
+  };
+  write_path(shooter_plan_w_, p.shooter);
+  write_path(hose_plan_w_, p.hose);
+  write_path(rollback_w_, p.rollback);
+  write_path(laid_w_, p.laid_hose);
+  std::vector<ffrs_msgs_msg_dds__ScheduleSample_> samples;
+  for (const auto& s : p.schedule) samples.push_back({s.t, s.s_shooter, s.s_hose, s.gap});
+  ffrs_msgs_msg_dds__Schedule_ sch{};
+  sch.header.stamp.sec = p.sec;
+  sch.header.stamp.nanosec = p.nanosec;
+  sch.header.frame_id = const_cast<char*>(cfg_.frame_id.c_str());
+  sch.mission_id = const_cast<char*>(p.mission_id.c_str());
+  sch.hose_start_delay = p.hose_start_delay;
+  sch.samples._buffer = samples.data();
+  sch.samples._length = sch.samples._maximum = static_cast<uint32_t>(samples.size());
+  sch.samples._release = false;
+  dds_write(schedule_w_, &sch);
+}
 
 int CoordinatorNode::run() {
   std::fprintf(stderr, "ffrs_coordinator: domain %d, missions on rt/%s%s\n", cfg_.domain_id,
@@ -220,8 +403,34 @@ bool CoordinatorNode::newer_mission_waiting() {
 void CoordinatorNode::handle_mission(const void* msg) {
   const auto& m = *static_cast<const ffrs_msgs_msg_dds__Mission_*>(msg);
   const std::string id = str(m.mission_id).empty() ? "mission" : str(m.mission_id);
-  if (!current_mission_.empty() && current_mission_ != id)
+  if (id.size() > kMaxMissionIdLength || id.find_first_of("\r\n") != std::string::npos) {
+    publish_status(id.substr(0, 64) + "...", MissionState::kRejected,
+                   "mission_id is " + std::to_string(id.size()) +
+                       " bytes or has line breaks; the limit is " +
+                       std::to_string(kMaxMissionIdLength) + " bytes on one line");
+    return;
+  }
+  if (published_ && published_->mission_id == id) {
+    // Planned before (possibly by this coordinator before a restart): the published plan
+    // stands; planning again could publish a different, conflicting plan under the same id.
+    if (!current_mission_.empty() && current_mission_ != id)
+      publish_status(current_mission_, MissionState::kSuperseded, "superseded by mission " + id);
+    current_mission_ = id;
+    if (!published_->current) {
+      published_->current = true;
+      save_state();
+    }
+    publish_status(id, MissionState::kPlanned,
+                   "already planned: the published plan of this mission stands", &*published_);
+    return;
+  }
+  if (!current_mission_.empty() && current_mission_ != id) {
     publish_status(current_mission_, MissionState::kSuperseded, "superseded by mission " + id);
+    if (published_ && published_->mission_id == current_mission_) {
+      published_->current = false;
+      save_state();
+    }
+  }
   current_mission_.clear();
   publish_status(id, MissionState::kAccepted, "");
   if (!map_ || !planner_) {
@@ -268,43 +477,43 @@ void CoordinatorNode::handle_mission(const void* msg) {
   publish_status(id, MissionState::kPlanning, "");
   const MissionPlan plan = planner_->plan(rq, [this] { return newer_mission_waiting(); });
   if (plan.state != MissionState::kPlanned) {
-    publish_status(id, plan.rejection == coordinator::Rejection::kCancelled
-                           ? MissionState::kSuperseded
-                           : MissionState::kRejected,
-                   plan.reason, &plan);
+    PublishedPlan figures;  // the status carries the figures of the attempt
+    figures.plan_ms = plan.timing.total_ms;
+    figures.shooter_length = plan.shooter_length;
+    figures.hose_route_length = plan.hose_route_length;
+    figures.rollback_length = plan.rollback_length;
+    figures.hose_used = plan.hose_used;
+    publish_status(id,
+                   plan.rejection == coordinator::Rejection::kCancelled ? MissionState::kSuperseded
+                                                                        : MissionState::kRejected,
+                   plan.reason, &figures);
     return;
   }
-  int32_t sec;
-  uint32_t nsec;
-  dds::now(&sec, &nsec);
-  auto write_path = [&](dds_entity_t w, const Path& p) {
-    std::vector<geometry_msgs_msg_dds__PoseStamped_> storage;
-    nav_msgs_msg_dds__Path_ msg;
-    dds::path_to_msg(p, cfg_.frame_id.c_str(), sec, nsec, &storage, &msg);
-    dds_write(w, &msg);
-  };
-  write_path(shooter_plan_w_, plan.shooter_route);
-  write_path(hose_plan_w_, plan.hose_route);
-  write_path(rollback_w_, plan.rollback_route);
-  write_path(laid_w_, plan.laid_hose.points);
-  std::vector<ffrs_msgs_msg_dds__ScheduleSample_> samples;
-  for (const auto& s : plan.schedule.samples) samples.push_back({s.t, s.s_shooter, s.s_hose, s.gap});
-  ffrs_msgs_msg_dds__Schedule_ sch{};
-  sch.header.stamp.sec = sec;
-  sch.header.stamp.nanosec = nsec;
-  sch.header.frame_id = const_cast<char*>(cfg_.frame_id.c_str());
-  sch.mission_id = const_cast<char*>(id.c_str());
-  sch.hose_start_delay = plan.schedule.hose_start_delay;
-  sch.samples._buffer = samples.data();
-  sch.samples._length = sch.samples._maximum = static_cast<uint32_t>(samples.size());
-  sch.samples._release = false;
-  dds_write(schedule_w_, &sch);
+  PublishedPlan pub;
+  pub.mission_id = id;
+  dds::now(&pub.sec, &pub.nanosec);
+  pub.shooter = plan.shooter_route;
+  pub.hose = plan.hose_route;
+  pub.rollback = plan.rollback_route;
+  pub.laid_hose = plan.laid_hose.points;
+  pub.hose_start_delay = plan.schedule.hose_start_delay;
+  pub.schedule = plan.schedule.samples;
+  pub.plan_ms = plan.timing.total_ms;
+  pub.shooter_length = plan.shooter_length;
+  pub.hose_route_length = plan.hose_route_length;
+  pub.rollback_length = plan.rollback_length;
+  pub.hose_used = plan.hose_used;
+  published_ = std::move(pub);
+  // State first: a crash right after publishing must not leave robots with a plan that the
+  // restarted coordinator does not know.
+  save_state();
+  publish_plan(*published_);
   current_mission_ = id;
-  publish_status(id, MissionState::kPlanned, "", &plan);
+  publish_status(id, MissionState::kPlanned, "", &*published_);
 }
 
 void CoordinatorNode::publish_status(const std::string& id, MissionState state,
-                                     const std::string& reason, const MissionPlan* plan) {
+                                     const std::string& reason, const PublishedPlan* plan) {
   ffrs_msgs_msg_dds__MissionStatus_ st{};
   dds::now(&st.header.stamp.sec, &st.header.stamp.nanosec);
   st.header.frame_id = const_cast<char*>(cfg_.frame_id.c_str());
@@ -313,7 +522,7 @@ void CoordinatorNode::publish_status(const std::string& id, MissionState state,
   st.state_name = const_cast<char*>(coordinator::to_string(state));
   st.reason = const_cast<char*>(reason.c_str());
   if (plan) {
-    st.plan_ms = plan->timing.total_ms;
+    st.plan_ms = plan->plan_ms;
     st.shooter_length = plan->shooter_length;
     st.hose_length_route = plan->hose_route_length;
     st.rollback_length = plan->rollback_length;

@@ -27,7 +27,15 @@ namespace ffrs::dds {
 struct MapLimits {
   std::int64_t max_cells = 50'000'000;  ///< larger maps are rejected before any allocation
   int occupied_threshold = 65;           ///< [%] cells at or above are blocked; -1 is blocked
+  /// [bytes] memory a map may need in the planner (estimated as kMapBytesPerCell per cell,
+  /// checked before any allocation); default 1 GiB
+  std::int64_t max_memory = std::int64_t{1} << 30;
 };
+
+/// @brief [bytes] estimated memory of one map cell in a planner: the received message, the
+/// converted grid, the distance field, the traversability components and the obstacle
+/// heuristic's per-cell arrays of two planners (measured, see docs/REPORT_faults.md).
+inline constexpr std::int64_t kMapBytesPerCell = 48;
 
 /// @brief Validates and converts an OccupancyGrid; std::nullopt with a reason on bad input
 /// (length != width x height, zero/negative/NaN resolution, absurd size, rotated origin,

@@ -10,12 +10,21 @@
  * core plans (the hose robot's junction depends on the shooter's route, the rollback on both
  * robots' final poses and a map with the shooter blocked) and checks between them; over DDS
  * each would cost a round trip and the coordinator would need the map anyway.
+ *
+ * Restarts: with `state_file` set, every published plan set (routes, laid hose, schedule, the
+ * mission id and its figures) is also written to that file (atomically: a temporary file,
+ * fsync, rename). At start-up the file is read and the same samples, with their original time
+ * stamps, are published again, so robots that start late still get the current plans and the
+ * restarted coordinator publishes nothing that conflicts with them. A mission whose id was
+ * already planned is answered with the published plan, never planned again.
  */
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ffrs_coordinator/mission_planner.hpp"
 #include "ffrs_dds/convert.hpp"
@@ -42,7 +51,31 @@ struct CoordinatorConfig {
   } topics;
   dds::MapLimits map_limits;
   coordinator::MissionPlannerConfig mission;
+  /// File holding the last published plan set, republished at start-up ("": none). Key
+  /// `state_file`.
+  std::string state_file;
 };
+
+/// @brief What the coordinator last published for a mission: exactly the samples written, so
+/// that a restarted coordinator can publish them again unchanged.
+struct PublishedPlan {
+  std::string mission_id;
+  bool current = true;                      ///< false once superseded by a newer mission
+  std::int32_t sec = 0;                     ///< header stamp of every published sample [s]
+  std::uint32_t nanosec = 0;                ///< [ns]
+  Path shooter, hose, rollback, laid_hose;  ///< poses [m, rad]
+  double hose_start_delay = 0.0;            ///< [s]
+  std::vector<coordinator::ScheduleSample> schedule;
+  double plan_ms = 0, shooter_length = 0, hose_route_length = 0, rollback_length = 0,
+         hose_used = 0;  ///< figures of the MissionStatus [ms, m]
+};
+
+/// @brief Writes `plan` to `path` atomically (temporary file, fsync, rename); false with a
+/// reason on failure. Doubles are written in hexadecimal, so they read back bit for bit.
+bool save_published_plan(const std::string& path, const PublishedPlan& plan, std::string* error);
+/// @brief Reads a file written by save_published_plan; std::nullopt with a reason when it is
+/// missing or malformed.
+std::optional<PublishedPlan> load_published_plan(const std::string& path, std::string* error);
 
 /// @brief Parses YAML text into `cfg`; errors name the key.
 bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* cfg,
@@ -61,7 +94,10 @@ class CoordinatorNode {
   void take_inputs();
   void handle_mission(const void* mission_msg);
   void publish_status(const std::string& id, coordinator::MissionState state,
-                      const std::string& reason, const coordinator::MissionPlan* plan = nullptr);
+                      const std::string& reason, const PublishedPlan* plan = nullptr);
+  void publish_plan(const PublishedPlan& plan);
+  void save_state();
+  void restore_state();
   bool newer_mission_waiting();
 
   CoordinatorConfig cfg_;
@@ -73,6 +109,7 @@ class CoordinatorNode {
   std::unique_ptr<coordinator::MissionPlanner> planner_;
   std::optional<Pose2D> shooter_pose_, hose_pose_;
   std::string current_mission_;
+  std::optional<PublishedPlan> published_;  ///< the plan set on the writers now
 };
 
 }  // namespace ffrs::fleet

@@ -1,0 +1,111 @@
+// faults_probe: a late-joining "robot" for the fault tests. Subscribes (RELIABLE,
+// TRANSIENT_LOCAL, like a robot) to the coordinator's plan topics, schedule and mission status
+// and prints one line per received sample with a hash of its full content, so that a test can
+// compare the plans received before and after a coordinator restart bit for bit:
+//   path <topic> stamp <sec>.<nsec> n <poses> hash <fnv1a64>
+//   schedule stamp <sec>.<nsec> mission <id> n <samples> hash <fnv1a64>
+//   status <mission_id> <state_name> <reason>
+// Exits after --duration seconds, or once --count plan samples and --statuses statuses were
+// printed.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "ffrs_dds/dds.hpp"
+#include "ffrs_msgs/msg/MissionStatus.h"
+#include "ffrs_msgs/msg/Schedule.h"
+#include "nav_msgs/msg/Path.h"
+
+namespace {
+
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ULL;
+  void add(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+  }
+  void add(double v) { add(&v, sizeof v); }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"faults_probe: print coordinator plans with content hashes"};
+  std::string prefix;
+  int domain = 0, count = 0, min_statuses = 0;
+  double duration = 10;
+  app.add_option("--domain", domain)->check(CLI::Range(0, 232));
+  app.add_option("--prefix", prefix);
+  app.add_option("--duration", duration, "seconds to listen");
+  app.add_option("--count", count, "exit after this many plan samples (0: after --duration)");
+  app.add_option("--statuses", min_statuses, "with --count: and this many statuses");
+  CLI11_PARSE(app, argc, argv);
+  using ffrs::dds::ros_topic;
+  try {
+    ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
+    const ffrs::dds::QosSpec latched{true, true, 1}, history{true, true, 16};
+    const char* path_topics[] = {"shooter/plan", "hose/plan", "hose/rollback_plan",
+                                 "hose/laid_hose"};
+    std::vector<dds_entity_t> paths;
+    for (const char* t : path_topics)
+      paths.push_back(p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, t), latched));
+    const dds_entity_t sched =
+        p.reader(&ffrs_msgs_msg_dds__Schedule__desc, ros_topic(prefix, "ffrs/schedule"), latched);
+    const dds_entity_t status = p.reader(&ffrs_msgs_msg_dds__MissionStatus__desc,
+                                         ros_topic(prefix, "ffrs/mission_status"), history);
+    const dds_entity_t ws = ffrs::dds::check(dds_create_waitset(p.get()), "waitset");
+    for (dds_entity_t r : paths)
+      dds_waitset_attach(ws, dds_create_readcondition(r, DDS_ANY_STATE), 0);
+    dds_waitset_attach(ws, dds_create_readcondition(sched, DDS_ANY_STATE), 0);
+    dds_waitset_attach(ws, dds_create_readcondition(status, DDS_ANY_STATE), 0);
+    std::printf("listening\n");
+    std::fflush(stdout);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
+    int seen = 0, statuses = 0;
+    while (std::chrono::steady_clock::now() < end &&
+           (count == 0 || seen < count || statuses < min_statuses)) {
+      dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(100));
+      for (std::size_t k = 0; k < paths.size(); ++k) {
+        ffrs::dds::take_each<nav_msgs_msg_dds__Path_>(paths[k], [&](const auto& m) {
+          Fnv f;
+          f.add(&m.header.stamp.sec, sizeof m.header.stamp.sec);
+          f.add(&m.header.stamp.nanosec, sizeof m.header.stamp.nanosec);
+          for (uint32_t i = 0; i < m.poses._length; ++i) {
+            const auto& q = m.poses._buffer[i].pose;
+            for (double v : {q.position.x, q.position.y, q.position.z, q.orientation.x,
+                             q.orientation.y, q.orientation.z, q.orientation.w})
+              f.add(v);
+          }
+          std::printf("path %s stamp %d.%09u n %u hash %016" PRIx64 "\n", path_topics[k],
+                      m.header.stamp.sec, m.header.stamp.nanosec, m.poses._length, f.h);
+          ++seen;
+        });
+      }
+      ffrs::dds::take_each<ffrs_msgs_msg_dds__Schedule_>(sched, [&](const auto& m) {
+        Fnv f;
+        f.add(m.hose_start_delay);
+        for (uint32_t i = 0; i < m.samples._length; ++i) {
+          const auto& s = m.samples._buffer[i];
+          for (double v : {s.t, s.s_shooter, s.s_hose, s.gap}) f.add(v);
+        }
+        std::printf("schedule stamp %d.%09u mission %s n %u hash %016" PRIx64 "\n",
+                    m.header.stamp.sec, m.header.stamp.nanosec, m.mission_id, m.samples._length,
+                    f.h);
+        ++seen;
+      });
+      ffrs::dds::take_each<ffrs_msgs_msg_dds__MissionStatus_>(status, [&](const auto& m) {
+        std::printf("status %s %s %s\n", m.mission_id, m.state_name, m.reason);
+        ++statuses;
+      });
+      std::fflush(stdout);
+    }
+    return 0;
+  } catch (const ffrs::dds::DdsError& e) {
+    std::fprintf(stderr, "faults_probe: DDS error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""Load and limit tests of the planner process (issue 6, part 4), driven by ffrs_load (C++:
+Python processes could not send 50 requests per second). CTest sets the loopback DDS
+configurations.
+
+  load      50 plan requests per second for --duration s (10 s in the default test run, 60 s
+            for the benchmark: docs/REPORT_faults.md) over 5 robot ids, random collision-free
+            poses of config/maps/petrochem.yaml: every request gets exactly one status, the
+            latest request of every robot is served (not superseded), the planner stays up,
+            its memory stays under 1 GiB and grows by less than 64 MiB, it shuts down cleanly.
+  maps      a map claiming 100,000 x 100,000 cells (1e10) with 16 data values, and a map with
+            10 M data values that does not match its claimed size, each rejected with a
+            reason, the planner serving afterwards, memory under the limit.
+  memory    a valid 10 M-cell map (4000 x 2500) against a planner configured with
+            map_limits.max_memory_mib 256: rejected by the memory estimate before allocation.
+  request   a plan request with a 10 M-byte request_id: rejected (invalid_input) under a
+            shortened id, memory under the limit.
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+
+FAILURES = []
+
+
+def check(cond, msg):
+    print(("ok: " if cond else "FAIL: ") + msg, flush=True)
+    if not cond:
+        FAILURES.append(msg)
+
+
+def run_load(a, name, args, timeout, config=None):
+    cmd = [os.path.join(a.dds_bin, "ffrs_load"), "--planner",
+           os.path.join(a.dds_bin, "ffrs_planner"), "--config",
+           config or os.path.join(a.repo, "config", "planner.yaml"), "--map",
+           os.path.join(a.repo, "config", "maps", "petrochem.yaml"), "--domain", str(a.domain),
+           "--rss-csv", os.path.join(a.work, name + "_rss.csv")] + args
+    print("$", " ".join(cmd), flush=True)
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired as e:
+        check(False, f"{name}: ffrs_load finished within {timeout} s")
+        print(e.stdout)
+        return None, ""
+    print(r.stdout, r.stderr)
+    open(os.path.join(a.work, name + ".log"), "w").write(r.stdout + r.stderr)
+    return r.returncode, r.stdout
+
+
+def rss_max(out):
+    m = re.search(r"VmRSS max ([0-9.]+) MiB", out)
+    return float(m.group(1)) if m else -1
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dds-bin", required=True)
+    ap.add_argument("--repo", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--domain", type=int, default=63)
+    ap.add_argument("--duration", type=float, default=10)
+    ap.add_argument("--rate", type=float, default=50)
+    a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    check("CYCLONEDDS_URI" in os.environ, "CYCLONEDDS_URI is set (loopback only)")
+
+    rc, out = run_load(a, "load", ["--rate", str(a.rate), "--duration", str(a.duration),
+                                   "--robots", "5", "--seed", "1"], a.duration + 90)
+    n = int(a.duration * a.rate)
+    m = re.search(r"load: (\d+) requests", out)
+    check(m is not None and int(m.group(1)) == n, f"load: {n} requests sent")
+    for what in ("every request got a status", "exactly one status per request",
+                 "the latest request of every robot is served", "planner process alive",
+                 "planner VmRSS stays under", "planner VmRSS grows by at most",
+                 "planner shuts down cleanly"):
+        check(f"ok: {what}" in out, f"load: {what}")
+    check(rc == 0, f"load: ffrs_load passed (rc={rc})")
+
+    rc, out = run_load(a, "maps", ["--duration", "0", "--oversize-map", "100000", "100000", "16"],
+                       90)
+    check(rc == 0 and "oversized map 100000 x 100000 cells" in out and "bad_map" in out
+          and "exceeds the memory limit" in out,
+          "a map claiming 100,000 x 100,000 cells is rejected by the memory limit")
+    check(0 < rss_max(out) < 1024, f"planner memory under the 1 GiB limit ({rss_max(out)} MiB)")
+    rc, out = run_load(a, "maps10m", ["--duration", "0", "--oversize-map", "1000", "1000",
+                                      "10000000"], 90)
+    check(rc == 0 and "bad_map" in out and "map data has 10000000 cells" in out,
+          "a map with 10 M data values for 1 M claimed cells is rejected with the mismatch")
+    check(0 < rss_max(out) < 1024, f"planner memory under the 1 GiB limit ({rss_max(out)} MiB)")
+
+    small = os.path.join(a.work, "planner_256mib.yaml")
+    open(small, "w").write("robot: {id: shooter}\nmap_limits: {max_memory_mib: 256}\n")
+    rc, out = run_load(a, "memory", ["--duration", "0", "--oversize-map", "4000", "2500",
+                                     "10000000"], 90, config=small)
+    check(rc == 0 and "exceeds the memory limit" in out and "256 MiB" in out,
+          "a valid 10 M-cell map is rejected by map_limits.max_memory_mib 256 before allocation")
+    check(0 < rss_max(out) < 256, f"planner memory under the 256 MiB limit ({rss_max(out)} MiB)")
+
+    rc, out = run_load(a, "request", ["--duration", "0", "--oversize-request", "10000000"], 90)
+    check(rc == 0 and "invalid_input" in out and "request_id is 10000000 bytes" in out,
+          "a plan request with a 10 M-byte id is rejected with the reason")
+    check(0 < rss_max(out) < 1024, f"planner memory under the 1 GiB limit ({rss_max(out)} MiB)")
+
+    if FAILURES:
+        print(f"{len(FAILURES)} failures")
+        return 1
+    print("all load and limit tests passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -15,12 +15,18 @@ configurations.
             map_limits.max_memory_mib 256: rejected by the memory estimate before allocation.
   request   a plan request with a 10 M-byte request_id: rejected (invalid_input) under a
             shortened id, memory under the limit.
+  dropped   samples over the 64 MiB Internal/MaxSampleSize of config/cyclonedds-loopback.xml
+            (a 100 M-value map, a 100 M-byte request) sent by a writer without that cap: the
+            planner's DDS drops them on receipt (logged), the planner's peak memory stays below
+            the size of one such sample and it keeps serving.
 """
 import argparse
 import os
 import re
+import signal
 import subprocess
 import sys
+import time
 
 FAILURES = []
 
@@ -36,7 +42,8 @@ def run_load(a, name, args, timeout, config=None):
            os.path.join(a.dds_bin, "ffrs_planner"), "--config",
            config or os.path.join(a.repo, "config", "planner.yaml"), "--map",
            os.path.join(a.repo, "config", "maps", "petrochem.yaml"), "--domain", str(a.domain),
-           "--rss-csv", os.path.join(a.work, name + "_rss.csv")] + args
+           "--rss-csv", os.path.join(a.work, name + "_rss.csv"),
+           "--planner-log", os.path.join(a.work, name + "_planner.log")] + args
     print("$", " ".join(cmd), flush=True)
     try:
         r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
@@ -50,7 +57,8 @@ def run_load(a, name, args, timeout, config=None):
 
 
 def rss_max(out):
-    m = re.search(r"VmRSS max ([0-9.]+) MiB", out)
+    """The planner's peak resident memory (VmHWM) [MiB]."""
+    m = re.search(r"VmHWM ([0-9.]+) MiB", out)
     return float(m.group(1)) if m else -1
 
 
@@ -73,7 +81,8 @@ def main():
     check(m is not None and int(m.group(1)) == n, f"load: {n} requests sent")
     for what in ("every request got a status", "exactly one status per request",
                  "the latest request of every robot is served", "planner process alive",
-                 "planner VmRSS stays under", "planner VmRSS grows by at most",
+                 "planner memory (VmRSS samples and the peak VmHWM) stays under",
+                 "planner VmRSS grows by at most",
                  "planner shuts down cleanly"):
         check(f"ok: {what}" in out, f"load: {what}")
     check(rc == 0, f"load: ffrs_load passed (rc={rc})")
@@ -102,6 +111,43 @@ def main():
     check(rc == 0 and "invalid_input" in out and "request_id is 10000000 bytes" in out,
           "a plan request with a 10 M-byte id is rejected with the reason")
     check(0 < rss_max(out) < 1024, f"planner memory under the 1 GiB limit ({rss_max(out)} MiB)")
+
+    # Samples over MaxSampleSize, from a writer whose own configuration has no cap (a foreign
+    # or misbehaving peer: a capped writer refuses to send them at all).
+    repo_xml = os.environ["CYCLONEDDS_URI"].replace("file://", "")
+    text = open(repo_xml).read()
+    check("<MaxSampleSize>64MiB</MaxSampleSize>" in text,
+          "the loopback configuration caps samples at 64 MiB")
+    uncapped = os.path.join(a.work, "cyclonedds-loopback-uncapped.xml")
+    open(uncapped, "w").write(re.sub(r"<Internal>.*?</Internal>", "", text, flags=re.S))
+    plog = os.path.join(a.work, "dropped_planner.log")
+    prefix = f"drop{os.getpid()}/"
+    planner = subprocess.Popen([os.path.join(a.dds_bin, "ffrs_planner"), "--config",
+                                os.path.join(a.repo, "config", "planner.yaml"), "--domain",
+                                str(a.domain), "--prefix", prefix], stdout=open(plog, "w"),
+                               stderr=subprocess.STDOUT)
+    try:
+        env = dict(os.environ, CYCLONEDDS_URI="file://" + uncapped)
+        cmd = [os.path.join(a.dds_bin, "ffrs_load"), "--pid", str(planner.pid), "--prefix", prefix,
+               "--map", os.path.join(a.repo, "config", "maps", "petrochem.yaml"), "--domain",
+               str(a.domain), "--duration", "0", "--expect-drop", "--oversize-map", "1000",
+               "1000", "100000000", "--oversize-request", "100000000"]
+        print("$", " ".join(cmd), flush=True)
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=env)
+        print(r.stdout, r.stderr)
+        time.sleep(0.5)
+        log = open(plog).read()
+        check(r.returncode == 0, f"dropped: ffrs_load passed (rc={r.returncode})")
+        check(log.count("dropping oversize") >= 2,
+              "the planner's DDS logs both dropped samples ('dropping oversize')")
+        check(0 < rss_max(r.stdout) < 95,
+              f"planner peak memory {rss_max(r.stdout)} MiB, less than one 95 MiB sample")
+        planner.send_signal(signal.SIGTERM)
+        check(planner.wait(10) == 0, "planner exits cleanly afterwards")
+    finally:
+        if planner.poll() is None:
+            planner.kill()
+            planner.wait()
 
     if FAILURES:
         print(f"{len(FAILURES)} failures")

@@ -8,6 +8,7 @@
 // claiming a huge size or carrying a huge data sequence, a request with a huge id) and checks
 // that each is rejected with a reason and the planner keeps serving within its memory limit.
 // Exit code 0 when every check passes, 1 when one fails, 2 for bad arguments.
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -112,14 +113,16 @@ double mean(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"ffrs_load: load and oversized-input test of the ffrs planner over DDS"};
-  std::string planner_exe, config, map_path, prefix, rss_csv;
+  std::string planner_exe, config, map_path, prefix, rss_csv, planner_log;
   int domain = 0, robots = 5, seed = 1, oversize_request = 0;
+  bool expect_drop = false;
   pid_t attach_pid = 0;
   double rate = 50, duration = 60, drain = 30, time_budget = 0, max_rss = 1024, max_growth = 64;
   std::vector<std::int64_t> oversize_map;
   app.add_option("--planner", planner_exe, "ffrs_planner executable to start");
   app.add_option("--pid", attach_pid, "watch this running planner instead of starting one");
   app.add_option("--config", config, "planner config YAML (with --planner)");
+  app.add_option("--planner-log", planner_log, "the started planner's output (default: ours)");
   app.add_option("--map", map_path, "map YAML (published, and the source of random poses)")
       ->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -141,6 +144,9 @@ int main(int argc, char** argv) {
       ->expected(3);
   app.add_option("--oversize-request", oversize_request,
                  "after the load, send a plan request whose request_id has this many bytes");
+  app.add_flag("--expect-drop", expect_drop,
+               "oversized samples must be dropped by the planner's DDS (Internal/MaxSampleSize): "
+               "no status within 5 s, the planner serving afterwards");
   CLI11_PARSE(app, argc, argv);
   if (planner_exe.empty() == (attach_pid == 0)) {
     std::fprintf(stderr, "ffrs_load: give exactly one of --planner and --pid\n");
@@ -163,7 +169,16 @@ int main(int argc, char** argv) {
     std::vector<char*> av;
     for (auto& a : args) av.push_back(a.data());
     av.push_back(nullptr);
-    if (posix_spawn(&pid, planner_exe.c_str(), nullptr, nullptr, av.data(), environ) != 0) {
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    if (!planner_log.empty()) {
+      posix_spawn_file_actions_addopen(&fa, 1, planner_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                       0644);
+      posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    }
+    const int spawned = posix_spawn(&pid, planner_exe.c_str(), &fa, nullptr, av.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (spawned != 0) {
       std::fprintf(stderr, "ffrs_load: cannot start %s\n", planner_exe.c_str());
       return 2;
     }
@@ -328,14 +343,18 @@ int main(int argc, char** argv) {
       big.data._length = big.data._maximum = static_cast<uint32_t>(n);
       big.data._release = false;
       const auto t0 = Clock::now();
-      dds_write(map_w, &big);
-      const Answer* ans = statuses.wait("map", 30);
+      const dds_return_t wrc = dds_write(map_w, &big);
+      if (wrc < 0) std::printf("writing the oversized map: %s\n", dds_strretcode(wrc));
+      const Answer* ans = statuses.wait("map", expect_drop ? 5 : 30);
       const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
       std::printf("oversized map %lld x %lld cells, %lld data values: %s: %s (%.0f ms)\n",
                   static_cast<long long>(mw), static_cast<long long>(mh), static_cast<long long>(n),
                   ans ? ans->name.c_str() : "no status", ans ? ans->reason.c_str() : "", ms);
-      check(ans && ans->name == "bad_map" && !ans->reason.empty(),
-            "oversized map rejected with a reason");
+      if (expect_drop)
+        check(wrc >= 0 && !ans, "oversized map written and dropped by DDS before the planner");
+      else
+        check(ans && ans->name == "bad_map" && !ans->reason.empty(),
+              "oversized map rejected with a reason");
       statuses.answers().erase("map");
       sample_rss();
       // The valid map again (the rejected one did not replace it, but keep the test honest).
@@ -344,15 +363,18 @@ int main(int argc, char** argv) {
     if (oversize_request > 0) {
       const std::string id(static_cast<std::size_t>(oversize_request), 'x');
       const auto t0 = Clock::now();
-      send(id, "robot0", random_pose(), random_pose());
+      const bool written = send(id, "robot0", random_pose(), random_pose());
       // The status comes back under a shortened id.
       const std::string short_id = id.substr(0, 64) + "...";
-      const Answer* ans = statuses.wait(short_id, 30);
+      const Answer* ans = statuses.wait(short_id, expect_drop ? 5 : 30);
       const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
       std::printf("request with a %d-byte id: %s: %s (%.0f ms)\n", oversize_request,
                   ans ? ans->name.c_str() : "no status", ans ? ans->reason.c_str() : "", ms);
-      check(ans && ans->name == "invalid_input" && !ans->reason.empty(),
-            "oversized request rejected with a reason");
+      if (expect_drop)
+        check(written && !ans, "oversized request written and dropped by DDS before the planner");
+      else
+        check(ans && ans->name == "invalid_input" && !ans->reason.empty(),
+              "oversized request rejected with a reason");
       sample_rss();
       good_request_after("oversized-request");
     }
@@ -382,8 +404,9 @@ int main(int argc, char** argv) {
   }
   const bool up = alive(pid, child);
   check(up, "planner process alive");
-  check(max_v > 0 && max_v <= max_rss,
-        "planner VmRSS stays under " + std::to_string(static_cast<int>(max_rss)) + " MiB");
+  check(max_v > 0 && std::max(max_v, hwm) <= max_rss,
+        "planner memory (VmRSS samples and the peak VmHWM) stays under " +
+            std::to_string(static_cast<int>(max_rss)) + " MiB");
   check(mean(last) - mean(first) <= max_growth, "planner VmRSS grows by at most " +
                                                     std::to_string(static_cast<int>(max_growth)) +
                                                     " MiB from the first to the last 10 s");

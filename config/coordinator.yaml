@@ -3,6 +3,8 @@ dds:
   domain_id: 0
   topic_prefix: ""
 frame_id: map
+state_file: ""                   # file keeping the published plans across restarts ("": none);
+                                 # written atomically, republished at start-up
 topics:                          # ROS 2 names without "rt/"; all outputs are transient local
   mission: ffrs/mission          # ffrs_msgs/Mission (in)
   mission_status: ffrs/mission_status

@@ -331,7 +331,9 @@ def part_coordinator(a, procs):
         os.remove(state)
     cfg = os.path.join(a.work, "coordinator.yaml")
     text = open(os.path.join(a.repo, "config", "coordinator.yaml")).read()
-    open(cfg, "w").write(text + f"state_file: {state}\n")
+    text, n = re.subn(r"(?m)^state_file:.*$", f"state_file: {state}", text)
+    check(n == 1, "config/coordinator.yaml has the state_file key")
+    open(cfg, "w").write(text)
     coord_args = [os.path.join(a.fleet_bin, "ffrs_coordinator"), "--config", cfg, "--domain", dom,
                   "--prefix", prefix]
     procs.start([os.path.join(a.dds_bin, "ffrs_map_pub"), mapfile, "--domain", dom, "--prefix",

@@ -29,6 +29,10 @@ import sys
 import time
 
 FAILURES = []
+# Under AddressSanitizer (scripts/test_sanitizers.sh exports ASAN_OPTIONS) resident memory
+# includes shadow memory and the quarantine: the tight bounds below (256 MiB, one 95 MiB
+# sample) hold for normal builds; with sanitizers only the 1 GiB limit is checked.
+SANITIZED = "ASAN_OPTIONS" in os.environ
 
 
 def check(cond, msg):
@@ -99,13 +103,20 @@ def main():
           "a map with 10 M data values for 1 M claimed cells is rejected with the mismatch")
     check(0 < rss_max(out) < 1024, f"planner memory under the 1 GiB limit ({rss_max(out)} MiB)")
 
+    bad = os.path.join(a.work, "planner_bad_memory.yaml")
+    open(bad, "w").write("map_limits: {max_memory_mib: 0}\n")
+    r = subprocess.run([os.path.join(a.dds_bin, "ffrs_planner"), "--config", bad], timeout=30,
+                       capture_output=True, text=True)
+    check(r.returncode == 2 and "'map_limits.max_memory_mib'" in r.stderr,
+          f"a memory limit of 0 stops start-up naming the key ({r.stderr.strip()})")
     small = os.path.join(a.work, "planner_256mib.yaml")
     open(small, "w").write("robot: {id: shooter}\nmap_limits: {max_memory_mib: 256}\n")
     rc, out = run_load(a, "memory", ["--duration", "0", "--oversize-map", "4000", "2500",
                                      "10000000"], 90, config=small)
     check(rc == 0 and "exceeds the memory limit" in out and "256 MiB" in out,
           "a valid 10 M-cell map is rejected by map_limits.max_memory_mib 256 before allocation")
-    check(0 < rss_max(out) < 256, f"planner memory under the 256 MiB limit ({rss_max(out)} MiB)")
+    bound = 1024 if SANITIZED else 256
+    check(0 < rss_max(out) < bound, f"planner memory under {bound} MiB ({rss_max(out)} MiB)")
 
     rc, out = run_load(a, "request", ["--duration", "0", "--oversize-request", "10000000"], 90)
     check(rc == 0 and "invalid_input" in out and "request_id is 10000000 bytes" in out,
@@ -140,8 +151,10 @@ def main():
         check(r.returncode == 0, f"dropped: ffrs_load passed (rc={r.returncode})")
         check(log.count("dropping oversize") >= 2,
               "the planner's DDS logs both dropped samples ('dropping oversize')")
-        check(0 < rss_max(r.stdout) < 95,
-              f"planner peak memory {rss_max(r.stdout)} MiB, less than one 95 MiB sample")
+        bound = 1024 if SANITIZED else 95
+        check(0 < rss_max(r.stdout) < bound,
+              f"planner peak memory {rss_max(r.stdout)} MiB, less than {bound} MiB "
+              "(one sample is 95 MiB)")
         planner.send_signal(signal.SIGTERM)
         check(planner.wait(10) == 0, "planner exits cleanly afterwards")
     finally:

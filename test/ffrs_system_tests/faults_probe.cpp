@@ -7,6 +7,13 @@
 //   status <mission_id> <state_name> <reason>
 // Exits after --duration seconds, or once --count plan samples and --statuses statuses were
 // printed.
+//
+// With --publish-map FILE it is instead a map publisher that publishes at a signal: it loads
+// the map, waits for a reader of rt/<prefix>map, prints "ready", publishes the map (transient
+// local) the moment it receives SIGUSR1, prints "published", and keeps the sample until
+// SIGTERM. A map update then lands within milliseconds of the test's decision.
+#include <signal.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cinttypes>
@@ -15,9 +22,12 @@
 #include <string>
 #include <vector>
 
+#include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
+#include "ffrs_io/map_io.hpp"
 #include "ffrs_msgs/msg/MissionStatus.h"
 #include "ffrs_msgs/msg/Schedule.h"
+#include "nav_msgs/msg/OccupancyGrid.h"
 #include "nav_msgs/msg/Path.h"
 
 namespace {
@@ -31,6 +41,43 @@ struct Fnv {
   void add(double v) { add(&v, sizeof v); }
 };
 
+/// The --publish-map mode (see the file comment); returns the exit code.
+int publish_map_on_signal(const std::string& file, int domain, const std::string& prefix) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGUSR1);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);  // before DDS starts its threads
+  std::string err;
+  auto grid = ffrs::io::load_map_yaml(file, &err);
+  if (!grid) {
+    std::fprintf(stderr, "faults_probe: %s\n", err.c_str());
+    return 2;
+  }
+  ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
+  const dds_entity_t w = p.writer(&nav_msgs_msg_dds__OccupancyGrid__desc,
+                                  ffrs::dds::ros_topic(prefix, "map"), ffrs::dds::Profile::kMap);
+  if (!ffrs::dds::wait_for_readers(w, 1, 30)) {
+    std::fprintf(stderr, "faults_probe: nobody reads the map topic\n");
+    return 1;
+  }
+  std::printf("ready\n");
+  std::fflush(stdout);
+  int sig = 0;
+  sigwait(&set, &sig);
+  if (sig != SIGUSR1) return 0;
+  std::vector<std::int8_t> storage;
+  nav_msgs_msg_dds__OccupancyGrid_ m;
+  ffrs::dds::grid_to_msg(*grid, "map", &storage, &m);
+  ffrs::dds::check(dds_write(w, &m), "dds_write map");
+  std::printf("published\n");
+  std::fflush(stdout);
+  sigdelset(&set, SIGUSR1);
+  sigwait(&set, &sig);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,9 +90,12 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "seconds to listen");
   app.add_option("--count", count, "exit after this many plan samples (0: after --duration)");
   app.add_option("--statuses", min_statuses, "with --count: and this many statuses");
+  std::string map_file;
+  app.add_option("--publish-map", map_file, "publish this map YAML at SIGUSR1 (see above)");
   CLI11_PARSE(app, argc, argv);
   using ffrs::dds::ros_topic;
   try {
+    if (!map_file.empty()) return publish_map_on_signal(map_file, domain, prefix);
     ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
     const ffrs::dds::QosSpec latched{true, true, 1}, history{true, true, 16};
     const char* path_topics[] = {"shooter/plan", "hose/plan", "hose/rollback_plan",

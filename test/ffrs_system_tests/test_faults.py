@@ -35,8 +35,8 @@ LENGTH, WIDTH, REAR = 3.0, 2.0, 0.5
 SLOW_START, SLOW_GOAL = (20.0, 10.0, 90.0), (262.0, 118.0, -90.0)
 # Search settings that make the planner slow (plain A*: weight 1, no escalation, no early Dubins
 # shots, fine bins). HOPELESS: 0.5 m primitives, the search does not finish within its 50 s
-# budget (measured: 30 s budget exhausted after 121,088 expansions). SLOW: solvable in seconds
-# (measured 8.1 s on a loaded 2-core machine, 7 curvature levels a side).
+# budget (measured: 30 s budget exhausted after 121,088 expansions). SLOW: solvable, about 1 s
+# (0.9-1.2 s measured on the idle 2-core machine, 8 s when it was heavily loaded).
 HOPELESS_SEARCH = """robot: {id: shooter}
 planner:
   search: {heuristic_weight: 1.0, max_heuristic_weight: 1.0, escalate_every: 100000000,
@@ -420,7 +420,7 @@ def part_map_update(a, procs):
     new_yaml = os.path.join(a.work, "petrochem_blocked.yaml")
     write_map(new, new_yaml)
     # The old map's path crosses the wall (so a plan made on the old map would be wrong).
-    pub_old = procs.start([os.path.join(a.dds_bin, "ffrs_map_pub"), mapfile, "--domain", dom,
+    procs.start([os.path.join(a.dds_bin, "ffrs_map_pub"), mapfile, "--domain", dom,
                            "--prefix", prefix], "map_pub_old.log")
     planner = procs.start([os.path.join(a.dds_bin, "ffrs_planner"), "--config", slow_cfg,
                            "--domain", dom, "--prefix", prefix], "planner.log")
@@ -433,20 +433,22 @@ def part_map_update(a, procs):
     check(r.returncode == 0, "the slow query is planned on the old map")
     m = re.search(r"time: planner ([0-9.]+) ms", r.stdout)
     t_plan = float(m.group(1)) / 1000 if m else 0
-    check(t_plan > 1.0, f"it takes long enough to be hit by a map update ({t_plan:.1f} s)")
+    check(t_plan > 0.3, f"it takes long enough to be hit by a map update ({t_plan:.1f} s)")
     if r.returncode == 0:
         err = path_problem(new, load_path_csv(path_old), SLOW_START, SLOW_GOAL)
         check(err is not None, f"the old map's path collides with the updated map ({err})")
-    # Again, with the update published while the plan runs.
+    # Again, with the update published while the plan runs: a publisher that is up and matched
+    # beforehand publishes the updated map the moment it gets SIGUSR1, which is sent once the
+    # planner has used 0.1 s of CPU on the request.
+    pub_new = procs.start([a.probe, "--publish-map", new_yaml, "--domain", dom, "--prefix", prefix],
+                          "map_pub_new.log")
+    check(wait_log(os.path.join(a.work, "map_pub_new.log"), "ready"), "update publisher ready")
     out_csv = os.path.join(a.work, "path_during_update.csv")
     goal = procs.start(goal_cmd(a, dom, prefix, SLOW_START, SLOW_GOAL,
                                 ["--time-budget", "50", "--timeout", "120", "--path-out", out_csv,
                                  "--id", "during-update"]), "goal_during.log")
-    check(wait_busy(planner.pid, 0.3), "planner busy with the request")
-    pub_old.send_signal(signal.SIGTERM)
-    pub_old.wait(10)
-    procs.start([os.path.join(a.dds_bin, "ffrs_map_pub"), new_yaml, "--domain", dom, "--prefix",
-                 prefix], "map_pub_new.log")
+    check(wait_busy(planner.pid, 0.1), "planner busy with the request")
+    pub_new.send_signal(signal.SIGUSR1)
     try:
         rc = goal.wait(110)
     except subprocess.TimeoutExpired:

@@ -215,7 +215,9 @@ void PlannerNode::take_requests() {
       const std::string field = id_len > kMaxIdLength      ? "request_id"
                                 : robot_len > kMaxIdLength ? "robot_id"
                                                            : "smoother";
-      const std::size_t len = std::max({id_len, robot_len, smoother_len});
+      const std::size_t len = id_len > kMaxIdLength      ? id_len
+                              : robot_len > kMaxIdLength ? robot_len
+                                                         : smoother_len;
       publish_status(clip(m.request_id), clip(m.robot_id), StatusCode::kInvalidInput,
                      field + " is " + std::to_string(len) + " bytes long, the limit is " +
                          std::to_string(kMaxIdLength));

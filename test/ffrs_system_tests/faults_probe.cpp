@@ -69,7 +69,8 @@ int publish_map_on_signal(const std::string& file, int domain, const std::string
   if (sig != SIGUSR1) return 0;
   std::vector<std::int8_t> storage;
   nav_msgs_msg_dds__OccupancyGrid_ m;
-  ffrs::dds::grid_to_msg(*grid, "map", &storage, &m);
+  const std::string frame = "map";  // the message points into it: it must outlive the write
+  ffrs::dds::grid_to_msg(*grid, frame, &storage, &m);
   ffrs::dds::check(dds_write(w, &m), "dds_write map");
   std::printf("published\n");
   std::fflush(stdout);

@@ -456,9 +456,9 @@ def part_map_update(a, procs):
     out = open(os.path.join(a.work, "goal_during.log")).read()
     print(out)
     log = open(os.path.join(a.work, "planner.log")).read()
-    i_update = log.rfind("map accepted")
+    accepted = [m.start() for m in re.finditer("map accepted", log)]
     i_answer = log.find("[during-update]")
-    check(i_answer > i_update > 0,
+    check(len(accepted) == 2 and 0 < accepted[1] < i_answer,
           "the update was accepted while the request was being planned (before its answer)")
     if rc == 0:
         err = path_problem(new, load_path_csv(out_csv), SLOW_START, SLOW_GOAL)

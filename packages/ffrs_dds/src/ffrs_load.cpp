@@ -222,7 +222,8 @@ int main(int argc, char** argv) {
     StatusCollector statuses(st_r);
     std::vector<std::int8_t> storage;
     nav_msgs_msg_dds__OccupancyGrid_ m;
-    ffrs::dds::grid_to_msg(*grid, "map", &storage, &m);
+    const std::string frame = "map";  // the message points into it: it must outlive the write
+    ffrs::dds::grid_to_msg(*grid, frame, &storage, &m);
     dds_write(map_w, &m);
     const Answer* a = statuses.wait("map", 20);
     if (!a || a->name != "accepted")

@@ -49,15 +49,23 @@ def run_load(a, name, args, timeout, config=None):
            "--rss-csv", os.path.join(a.work, name + "_rss.csv"),
            "--planner-log", os.path.join(a.work, name + "_planner.log")] + args
     print("$", " ".join(cmd), flush=True)
+    # Own process group: if ffrs_load dies, the planner it started is killed with it.
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
     try:
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired as e:
+        out, err = p.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
         check(False, f"{name}: ffrs_load finished within {timeout} s")
-        print(e.stdout)
-        return None, ""
-    print(r.stdout, r.stderr)
-    open(os.path.join(a.work, name + ".log"), "w").write(r.stdout + r.stderr)
-    return r.returncode, r.stdout
+        out, err = "", ""
+    finally:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        p.wait()
+    print(out, err)
+    open(os.path.join(a.work, name + ".log"), "w").write(out + err)
+    return p.returncode, out
 
 
 def rss_max(out):

@@ -4,6 +4,8 @@ dds:
   topic_prefix: ""
   # security: {keystore: DIR, identity: coordinator}  # DDS Security (scripts/make_keystore.sh); relative DIR: from the cwd
 frame_id: map
+state_file: ""                   # file keeping the published plans across restarts ("": none);
+                                 # written atomically, republished at start-up
 topics:                          # ROS 2 names without "rt/"; all outputs are transient local
   mission: ffrs/mission          # ffrs_msgs/Mission (in)
   mission_status: ffrs/mission_status

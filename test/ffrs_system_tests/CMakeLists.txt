@@ -46,7 +46,7 @@ add_test(NAME coordinator_mission
 set_tests_properties(coordinator_mission PROPERTIES ENVIRONMENT "${FFRS_ENV}" TIMEOUT 300)
 
 # Further system tests, one file per topic (security, faults, load, containers, ...).
-file(GLOB FFRS_EXTRA_TEST_FILES ${CMAKE_CURRENT_SOURCE_DIR}/tests_*.cmake)
+file(GLOB FFRS_EXTRA_TEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests_*.cmake)
 list(SORT FFRS_EXTRA_TEST_FILES)
 foreach(f ${FFRS_EXTRA_TEST_FILES})
   include(${f})

@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
   <buildtool_depend>cmake</buildtool_depend>
   <depend>ffrs_dds</depend>
+  <depend>ffrs_io</depend>
   <depend>ffrs_fleet</depend>
   <depend>ffrs_interfaces</depend>
   <depend>ffrs_fastdds_client</depend>

@@ -1,0 +1,181 @@
+#!/usr/bin/env python3
+"""Load and limit tests of the planner process (issue 6, part 4), driven by ffrs_load (C++:
+Python processes could not send 50 requests per second). CTest sets the loopback DDS
+configurations.
+
+  load      50 plan requests per second for --duration s (10 s in the default test run, 60 s
+            for the benchmark: docs/REPORT_faults.md) over 5 robot ids, random collision-free
+            poses of config/maps/petrochem.yaml: every request gets exactly one status, the
+            latest request of every robot is served (not superseded), the planner stays up,
+            its memory stays under 1 GiB and grows by less than 64 MiB, it shuts down cleanly.
+  maps      a map claiming 100,000 x 100,000 cells (1e10) with 16 data values, and a map with
+            10 M data values that does not match its claimed size, each rejected with a
+            reason, the planner serving afterwards, memory under the limit.
+  memory    a valid 10 M-cell map (4000 x 2500) against a planner configured with
+            map_limits.max_memory_mib 256: rejected by the memory estimate before allocation.
+  request   a plan request with a 10 M-byte request_id: rejected (invalid_input) under a
+            shortened id, memory under the limit.
+  dropped   samples over the 64 MiB Internal/MaxSampleSize of config/cyclonedds-loopback.xml
+            (a 100 M-value map, a 100 M-byte request) sent by a writer without that cap: the
+            planner's DDS drops them on receipt (logged), the planner's peak memory stays below
+            the size of one such sample and it keeps serving.
+"""
+import argparse
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+
+FAILURES = []
+# Under AddressSanitizer (scripts/test_sanitizers.sh exports ASAN_OPTIONS) resident memory
+# includes shadow memory and the quarantine: the tight bounds below (256 MiB, one 95 MiB
+# sample) hold for normal builds; with sanitizers only the 1 GiB limit is checked.
+SANITIZED = "ASAN_OPTIONS" in os.environ
+
+
+def check(cond, msg):
+    print(("ok: " if cond else "FAIL: ") + msg, flush=True)
+    if not cond:
+        FAILURES.append(msg)
+
+
+def run_load(a, name, args, timeout, config=None):
+    cmd = [os.path.join(a.dds_bin, "ffrs_load"), "--planner",
+           os.path.join(a.dds_bin, "ffrs_planner"), "--config",
+           config or os.path.join(a.repo, "config", "planner.yaml"), "--map",
+           os.path.join(a.repo, "config", "maps", "petrochem.yaml"), "--domain", str(a.domain),
+           "--rss-csv", os.path.join(a.work, name + "_rss.csv"),
+           "--planner-log", os.path.join(a.work, name + "_planner.log")] + args
+    print("$", " ".join(cmd), flush=True)
+    # Own process group: if ffrs_load dies, the planner it started is killed with it.
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
+    try:
+        out, err = p.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        check(False, f"{name}: ffrs_load finished within {timeout} s")
+        out, err = "", ""
+    finally:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        p.wait()
+    print(out, err)
+    open(os.path.join(a.work, name + ".log"), "w").write(out + err)
+    return p.returncode, out
+
+
+def rss_max(out):
+    """The planner's peak resident memory (VmHWM) [MiB]."""
+    m = re.search(r"VmHWM ([0-9.]+) MiB", out)
+    return float(m.group(1)) if m else -1
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dds-bin", required=True)
+    ap.add_argument("--repo", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--domain", type=int, default=63)
+    ap.add_argument("--duration", type=float, default=10)
+    ap.add_argument("--rate", type=float, default=50)
+    a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    check("CYCLONEDDS_URI" in os.environ, "CYCLONEDDS_URI is set (loopback only)")
+
+    rc, out = run_load(a, "load", ["--rate", str(a.rate), "--duration", str(a.duration),
+                                   "--robots", "5", "--seed", "1"], a.duration + 90)
+    n = int(a.duration * a.rate)
+    m = re.search(r"load: (\d+) requests", out)
+    check(m is not None and int(m.group(1)) == n, f"load: {n} requests sent")
+    for what in ("every request got a status", "exactly one status per request",
+                 "the latest request of every robot is served", "planner process alive",
+                 "planner memory (VmRSS samples and the peak VmHWM) stays under",
+                 "planner VmRSS grows by at most",
+                 "planner shuts down cleanly"):
+        check(f"ok: {what}" in out, f"load: {what}")
+    check(rc == 0, f"load: ffrs_load passed (rc={rc})")
+
+    rc, out = run_load(a, "maps", ["--duration", "0", "--oversize-map", "100000", "100000", "16"],
+                       90)
+    check(rc == 0 and "oversized map 100000 x 100000 cells" in out and "bad_map" in out
+          and "exceeds the memory limit" in out,
+          "a map claiming 100,000 x 100,000 cells is rejected by the memory limit")
+    check(0 < rss_max(out) < 1024, f"planner memory under the 1 GiB limit ({rss_max(out)} MiB)")
+    rc, out = run_load(a, "maps10m", ["--duration", "0", "--oversize-map", "1000", "1000",
+                                      "10000000"], 90)
+    check(rc == 0 and "bad_map" in out and "map data has 10000000 cells" in out,
+          "a map with 10 M data values for 1 M claimed cells is rejected with the mismatch")
+    check(0 < rss_max(out) < 1024, f"planner memory under the 1 GiB limit ({rss_max(out)} MiB)")
+
+    bad = os.path.join(a.work, "planner_bad_memory.yaml")
+    open(bad, "w").write("map_limits: {max_memory_mib: 0}\n")
+    r = subprocess.run([os.path.join(a.dds_bin, "ffrs_planner"), "--config", bad], timeout=30,
+                       capture_output=True, text=True)
+    check(r.returncode == 2 and "'map_limits.max_memory_mib'" in r.stderr,
+          f"a memory limit of 0 stops start-up naming the key ({r.stderr.strip()})")
+    small = os.path.join(a.work, "planner_256mib.yaml")
+    open(small, "w").write("robot: {id: shooter}\nmap_limits: {max_memory_mib: 256}\n")
+    rc, out = run_load(a, "memory", ["--duration", "0", "--oversize-map", "4000", "2500",
+                                     "10000000"], 90, config=small)
+    check(rc == 0 and "exceeds the memory limit" in out and "256 MiB" in out,
+          "a valid 10 M-cell map is rejected by map_limits.max_memory_mib 256 before allocation")
+    bound = 1024 if SANITIZED else 256
+    check(0 < rss_max(out) < bound, f"planner memory under {bound} MiB ({rss_max(out)} MiB)")
+
+    rc, out = run_load(a, "request", ["--duration", "0", "--oversize-request", "10000000"], 90)
+    check(rc == 0 and "invalid_input" in out and "request_id is 10000000 bytes" in out,
+          "a plan request with a 10 M-byte id is rejected with the reason")
+    check(0 < rss_max(out) < 1024, f"planner memory under the 1 GiB limit ({rss_max(out)} MiB)")
+
+    # Samples over MaxSampleSize, from a writer whose own configuration has no cap (a foreign
+    # or misbehaving peer: a capped writer refuses to send them at all).
+    repo_xml = os.environ["CYCLONEDDS_URI"].replace("file://", "")
+    text = open(repo_xml).read()
+    check("<MaxSampleSize>64MiB</MaxSampleSize>" in text,
+          "the loopback configuration caps samples at 64 MiB")
+    uncapped = os.path.join(a.work, "cyclonedds-loopback-uncapped.xml")
+    open(uncapped, "w").write(re.sub(r"<Internal>.*?</Internal>", "", text, flags=re.S))
+    plog = os.path.join(a.work, "dropped_planner.log")
+    prefix = f"drop{os.getpid()}/"
+    planner = subprocess.Popen([os.path.join(a.dds_bin, "ffrs_planner"), "--config",
+                                os.path.join(a.repo, "config", "planner.yaml"), "--domain",
+                                str(a.domain), "--prefix", prefix], stdout=open(plog, "w"),
+                               stderr=subprocess.STDOUT)
+    try:
+        env = dict(os.environ, CYCLONEDDS_URI="file://" + uncapped)
+        cmd = [os.path.join(a.dds_bin, "ffrs_load"), "--pid", str(planner.pid), "--prefix", prefix,
+               "--map", os.path.join(a.repo, "config", "maps", "petrochem.yaml"), "--domain",
+               str(a.domain), "--duration", "0", "--expect-drop", "--oversize-map", "1000",
+               "1000", "100000000", "--oversize-request", "100000000"]
+        print("$", " ".join(cmd), flush=True)
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=env)
+        print(r.stdout, r.stderr)
+        time.sleep(0.5)
+        log = open(plog).read()
+        check(r.returncode == 0, f"dropped: ffrs_load passed (rc={r.returncode})")
+        check(log.count("dropping oversize") >= 2,
+              "the planner's DDS logs both dropped samples ('dropping oversize')")
+        bound = 1024 if SANITIZED else 95
+        check(0 < rss_max(r.stdout) < bound,
+              f"planner peak memory {rss_max(r.stdout)} MiB, less than {bound} MiB "
+              "(one sample is 95 MiB)")
+        planner.send_signal(signal.SIGTERM)
+        check(planner.wait(10) == 0, "planner exits cleanly afterwards")
+    finally:
+        if planner.poll() is None:
+            planner.kill()
+            planner.wait()
+
+    if FAILURES:
+        print(f"{len(FAILURES)} failures")
+        return 1
+    print("all load and limit tests passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace ffrs::dds {
@@ -141,6 +142,64 @@ void path_to_msg(const Path& path, const char* frame_id, int32_t sec, uint32_t n
   msg->poses._buffer = storage->data();
   msg->poses._length = msg->poses._maximum = static_cast<uint32_t>(storage->size());
   msg->poses._release = false;
+}
+
+namespace {
+std::string text_of(const char* s) { return s ? std::string(s) : std::string(); }
+}  // namespace
+
+std::string clip_text(const char* s, std::size_t n) {
+  if (!s) return {};
+  const std::size_t len = std::strlen(s);
+  return len <= n ? std::string(s) : std::string(s, n) + "...";
+}
+
+bool frame_matches(const char* frame, const std::string& expected) {
+  return frame == nullptr || frame[0] == '\0' || expected == frame;
+}
+
+std::optional<PlanRequestFields> request_from_msg(const ffrs_msgs_msg_dds__PlanRequest_& m,
+                                                  const std::string& frame_id,
+                                                  RequestRejection* rej) {
+  const std::pair<const char*, const char*> strings[] = {
+      {"request_id", m.request_id}, {"robot_id", m.robot_id}, {"smoother", m.smoother}};
+  for (const auto& [field, value] : strings) {
+    const std::size_t len = value ? std::strlen(value) : 0;
+    if (len > kMaxIdLength) {
+      // Answered under shortened ids: echoing megabytes would be the bomb itself.
+      *rej = {clip_text(m.request_id), clip_text(m.robot_id),
+              std::string(field) + " is " + std::to_string(len) +
+                  " bytes long, the limit is " + std::to_string(kMaxIdLength)};
+      return std::nullopt;
+    }
+  }
+  PlanRequestFields r;
+  r.request_id = text_of(m.request_id);
+  r.robot_id = text_of(m.robot_id);
+  r.smoother = text_of(m.smoother);
+  r.time_budget = m.time_budget;
+  auto reject = [&](std::string reason) {
+    *rej = {r.request_id, r.robot_id, std::move(reason)};
+    return std::nullopt;
+  };
+  if (!frame_matches(m.goal.header.frame_id, frame_id) ||
+      (m.has_start && !frame_matches(m.start.header.frame_id, frame_id)))
+    return reject("pose in unknown frame (expected '" + frame_id + "')");
+  std::string err;
+  auto goal = pose_from_msg(m.goal.pose, &err);
+  if (!goal) return reject("goal: " + err);
+  r.goal = *goal;
+  if (m.has_start) {
+    auto start = pose_from_msg(m.start.pose, &err);
+    if (!start) return reject("start: " + err);
+    r.has_start = true;
+    r.start = *start;
+  }
+  if (!std::isfinite(r.time_budget) || r.time_budget < 0 || r.time_budget > 60)
+    return reject("time_budget must be in [0, 60] s (0: the configured budget)");
+  if (!r.smoother.empty() && r.smoother != "original" && r.smoother != "proposed")
+    return reject("smoother must be '', 'original' or 'proposed', got '" + r.smoother + "'");
+  return r;
 }
 
 }  // namespace ffrs::dds

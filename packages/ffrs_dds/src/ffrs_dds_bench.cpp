@@ -109,7 +109,8 @@ int main(int argc, char** argv) {
     }
     std::vector<std::int8_t> storage;
     nav_msgs_msg_dds__OccupancyGrid_ m;
-    ffrs::dds::grid_to_msg(*grid, "map", &storage, &m);
+    const std::string frame = "map";  // the message points into it
+    ffrs::dds::grid_to_msg(*grid, frame, &storage, &m);
     dds_write(map_w, &m);
     const dds_entity_t ws = dds_create_waitset(p.get());
     dds_waitset_attach(ws, dds_create_readcondition(st_r, DDS_ANY_STATE), 0);

@@ -53,22 +53,7 @@ StatusCode status_code(PlanStatus s) {
 
 namespace {
 
-bool frame_ok(const char* frame, const std::string& expected) {
-  return frame == nullptr || frame[0] == '\0' || expected == frame;
-}
-
 std::string str(const char* s) { return s ? std::string(s) : std::string(); }
-
-/// [bytes] longest request_id / robot_id accepted; longer ones are rejected (the status echoes
-/// ids, and a status history of 1000 huge ids would be a memory bomb).
-constexpr std::size_t kMaxIdLength = 256;
-
-/// The first `n` bytes of a string received from outside, for messages ("..." when cut).
-std::string clip(const char* s, std::size_t n = 64) {
-  if (!s) return {};
-  const std::size_t len = std::strlen(s);
-  return len <= n ? std::string(s) : std::string(s, n) + "...";
-}
 
 }  // namespace
 
@@ -135,9 +120,9 @@ int PlannerNode::run() {
 void PlannerNode::take_maps() {
   take_each<nav_msgs_msg_dds__OccupancyGrid_>(map_reader_, [&](const auto& m) {
     std::string err;
-    if (!frame_ok(m.header.frame_id, cfg_.frame_id)) {
+    if (!frame_matches(m.header.frame_id, cfg_.frame_id)) {
       publish_status("map", cfg_.robot_id, StatusCode::kBadMap,
-                     "map frame '" + clip(m.header.frame_id) + "' is not '" + cfg_.frame_id + "'");
+                     "map frame '" + clip_text(m.header.frame_id) + "' is not '" + cfg_.frame_id + "'");
       return;
     }
     auto grid = grid_from_msg(m, cfg_.map_limits, &err);
@@ -158,9 +143,9 @@ void PlannerNode::take_maps() {
 void PlannerNode::take_poses() {
   auto use = [&](const std_msgs_msg_dds__Header_& h, const geometry_msgs_msg_dds__Pose_& p) {
     std::string err;
-    if (!frame_ok(h.frame_id, cfg_.frame_id)) {
+    if (!frame_matches(h.frame_id, cfg_.frame_id)) {
       publish_status("pose", cfg_.robot_id, StatusCode::kInvalidInput,
-                     "robot pose in unknown frame '" + clip(h.frame_id) + "'");
+                     "robot pose in unknown frame '" + clip_text(h.frame_id) + "'");
       return;
     }
     auto pose = pose_from_msg(p, &err);
@@ -183,9 +168,9 @@ void PlannerNode::take_goals() {
   take_each<geometry_msgs_msg_dds__PoseStamped_>(goal_reader_, [&](const auto& m) {
     char id[64];
     std::snprintf(id, sizeof id, "goal_pose/%d.%09u", m.header.stamp.sec, m.header.stamp.nanosec);
-    if (!frame_ok(m.header.frame_id, cfg_.frame_id)) {
+    if (!frame_matches(m.header.frame_id, cfg_.frame_id)) {
       publish_status(id, cfg_.robot_id, StatusCode::kInvalidInput,
-                     "goal in unknown frame '" + clip(m.header.frame_id) + "' (expected '" +
+                     "goal in unknown frame '" + clip_text(m.header.frame_id) + "' (expected '" +
                          cfg_.frame_id + "')");
       return;
     }
@@ -206,61 +191,24 @@ void PlannerNode::take_goals() {
 
 void PlannerNode::take_requests() {
   take_each<ffrs_msgs_msg_dds__PlanRequest_>(request_reader_, [&](const auto& m) {
+    RequestRejection rej;
+    const auto f = request_from_msg(m, cfg_.frame_id, &rej);
+    if (!f) {
+      publish_status(rej.request_id.empty() ? "request/" + std::to_string(++counter_)
+                                            : rej.request_id,
+                     rej.robot_id.empty() ? cfg_.robot_id : rej.robot_id,
+                     StatusCode::kInvalidInput, rej.reason);
+      return;
+    }
     Request rq;
-    const std::size_t id_len = m.request_id ? std::strlen(m.request_id) : 0;
-    const std::size_t robot_len = m.robot_id ? std::strlen(m.robot_id) : 0;
-    const std::size_t smoother_len = m.smoother ? std::strlen(m.smoother) : 0;
-    if (id_len > kMaxIdLength || robot_len > kMaxIdLength || smoother_len > kMaxIdLength) {
-      // Answered under a shortened id: echoing megabytes would be the bomb itself.
-      const std::string field = id_len > kMaxIdLength      ? "request_id"
-                                : robot_len > kMaxIdLength ? "robot_id"
-                                                           : "smoother";
-      const std::size_t len = id_len > kMaxIdLength      ? id_len
-                              : robot_len > kMaxIdLength ? robot_len
-                                                         : smoother_len;
-      publish_status(clip(m.request_id), clip(m.robot_id), StatusCode::kInvalidInput,
-                     field + " is " + std::to_string(len) + " bytes long, the limit is " +
-                         std::to_string(kMaxIdLength));
-      return;
-    }
-    rq.id = str(m.request_id);
-    if (rq.id.empty()) rq.id = "request/" + std::to_string(++counter_);
-    rq.robot = str(m.robot_id).empty() ? cfg_.robot_id : str(m.robot_id);
+    rq.id = f->request_id.empty() ? "request/" + std::to_string(++counter_) : f->request_id;
+    rq.robot = f->robot_id.empty() ? cfg_.robot_id : f->robot_id;
     rq.source = "plan_request";
-    rq.smoother = str(m.smoother);
-    rq.time_budget = m.time_budget;
-    std::string err;
-    if (!frame_ok(m.goal.header.frame_id, cfg_.frame_id) ||
-        (m.has_start && !frame_ok(m.start.header.frame_id, cfg_.frame_id))) {
-      publish_status(rq.id, rq.robot, StatusCode::kInvalidInput,
-                     "pose in unknown frame (expected '" + cfg_.frame_id + "')");
-      return;
-    }
-    auto goal = pose_from_msg(m.goal.pose, &err);
-    if (!goal) {
-      publish_status(rq.id, rq.robot, StatusCode::kInvalidInput, "goal: " + err);
-      return;
-    }
-    rq.goal = *goal;
-    if (m.has_start) {
-      auto start = pose_from_msg(m.start.pose, &err);
-      if (!start) {
-        publish_status(rq.id, rq.robot, StatusCode::kInvalidInput, "start: " + err);
-        return;
-      }
-      rq.has_start = true;
-      rq.start = *start;
-    }
-    if (!std::isfinite(rq.time_budget) || rq.time_budget < 0 || rq.time_budget > 60) {
-      publish_status(rq.id, rq.robot, StatusCode::kInvalidInput,
-                     "time_budget must be in [0, 60] s (0: the configured budget)");
-      return;
-    }
-    if (!rq.smoother.empty() && rq.smoother != "original" && rq.smoother != "proposed") {
-      publish_status(rq.id, rq.robot, StatusCode::kInvalidInput,
-                     "smoother must be '', 'original' or 'proposed', got '" + rq.smoother + "'");
-      return;
-    }
+    rq.smoother = f->smoother;
+    rq.time_budget = f->time_budget;
+    rq.goal = f->goal;
+    rq.has_start = f->has_start;
+    rq.start = f->start;
     pending_.push_back(rq);
   });
 }

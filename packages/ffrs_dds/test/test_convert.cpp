@@ -122,11 +122,62 @@ TEST(GridToMsg, RoundTrip) {
   ASSERT_TRUE(g);
   std::vector<std::int8_t> storage;
   nav_msgs_msg_dds__OccupancyGrid_ msg;
-  grid_to_msg(*g, "map", &storage, &msg);
+  const std::string frame = "map";  // the message points into it
+  grid_to_msg(*g, frame, &storage, &msg);
   auto back = grid_from_msg(msg, MapLimits{}, &err);
   ASSERT_TRUE(back) << err;
   EXPECT_EQ(back->cells(), g->cells());
   EXPECT_DOUBLE_EQ(back->resolution(), 0.25);
+}
+
+TEST(RequestFromMsg, AcceptsAValidRequestAndRejectsEachBadField) {
+  std::string id = "r1", robot = "", smoother = "proposed", frame = "map", other = "odom";
+  ffrs_msgs_msg_dds__PlanRequest_ m{};
+  m.request_id = id.data();
+  m.robot_id = robot.data();
+  m.smoother = smoother.data();
+  m.goal = pose_stamped_now({10, 20, 0.5}, "map");
+  m.time_budget = 2.0;
+  RequestRejection rej;
+  auto f = request_from_msg(m, "map", &rej);
+  ASSERT_TRUE(f) << rej.reason;
+  EXPECT_EQ(f->request_id, "r1");
+  EXPECT_TRUE(f->robot_id.empty());
+  EXPECT_FALSE(f->has_start);
+  EXPECT_NEAR(f->goal.yaw, 0.5, 1e-9);
+
+  auto refused = [&](const ffrs_msgs_msg_dds__PlanRequest_& q, const char* what) {
+    RequestRejection r;
+    EXPECT_FALSE(request_from_msg(q, "map", &r)) << what;
+    EXPECT_NE(r.reason.find(what), std::string::npos) << r.reason;
+    return r;
+  };
+  auto q = m;
+  q.time_budget = 61;
+  refused(q, "time_budget");
+  q = m;
+  q.time_budget = std::nan("");
+  refused(q, "time_budget");
+  q = m;
+  std::string bad_smoother = "fast";
+  q.smoother = bad_smoother.data();
+  refused(q, "smoother");
+  q = m;
+  q.goal.pose.position.x = std::nan("");
+  refused(q, "goal");
+  q = m;
+  q.goal.header.frame_id = other.data();
+  refused(q, "frame");
+  q = m;
+  q.has_start = true;
+  q.start = pose_stamped_now({1, 2, 0}, "map");
+  q.start.pose.orientation.w = 5;  // not normalised
+  refused(q, "start");
+  q = m;
+  std::string huge(10000, 'x');
+  q.request_id = huge.data();
+  const RequestRejection r = refused(q, "request_id is 10000 bytes");
+  EXPECT_LE(r.request_id.size(), 67u);  // answered under a clipped id
 }
 
 }  // namespace

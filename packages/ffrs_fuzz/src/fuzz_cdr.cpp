@@ -78,6 +78,26 @@ void use(const ffrs_msgs_msg_dds__PlanRequest_& m, std::size_t) {
   header_checked(m.goal.header);
   pose_checked(m.goal.pose);
   if (m.has_start) pose_checked(m.start.pose);
+  // The planner's whole validation of a request (ffrs_dds/convert.hpp).
+  ffrs::dds::RequestRejection rej;
+  if (const auto f = ffrs::dds::request_from_msg(m, "map", &rej)) {
+    FFRS_FUZZ_CHECK(std::isfinite(f->goal.x) && std::isfinite(f->goal.y) &&
+                        std::isfinite(f->goal.yaw),
+                    "accepted request with a non-finite goal");
+    FFRS_FUZZ_CHECK(!f->has_start || (std::isfinite(f->start.x) && std::isfinite(f->start.y)),
+                    "accepted request with a non-finite start");
+    FFRS_FUZZ_CHECK(f->time_budget >= 0 && f->time_budget <= 60, "time budget out of range");
+    FFRS_FUZZ_CHECK(f->smoother.empty() || f->smoother == "original" || f->smoother == "proposed",
+                    "unknown smoother accepted");
+    FFRS_FUZZ_CHECK(f->request_id.size() <= ffrs::dds::kMaxIdLength &&
+                        f->robot_id.size() <= ffrs::dds::kMaxIdLength,
+                    "oversized id accepted");
+  } else {
+    FFRS_FUZZ_CHECK(!rej.reason.empty(), "request rejected without a reason");
+    FFRS_FUZZ_CHECK(rej.request_id.size() <= ffrs::dds::kMaxIdLength + 3 &&
+                        rej.robot_id.size() <= ffrs::dds::kMaxIdLength + 3,
+                    "rejection echoes an oversized id");
+  }
 }
 
 void use(const ffrs_msgs_msg_dds__Mission_& m, std::size_t) {

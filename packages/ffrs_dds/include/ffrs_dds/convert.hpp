@@ -20,6 +20,7 @@
 #include "nav_msgs/msg/OccupancyGrid.h"
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "nav_msgs/msg/Path.h"
+#include "ffrs_msgs/msg/PlanRequest.h"
 
 namespace ffrs::dds {
 
@@ -47,6 +48,9 @@ std::optional<GridMap> grid_from_msg(const nav_msgs_msg_dds__OccupancyGrid_& msg
 /// blocked = 100, free = 0. The message does not own memory; do not free it.
 void grid_to_msg(const GridMap& grid, const std::string& frame_id,
                  std::vector<std::int8_t>* storage, nav_msgs_msg_dds__OccupancyGrid_* msg);
+/// The message points into `frame_id`: a temporary string would dangle, so it does not compile.
+void grid_to_msg(const GridMap& grid, std::string&& frame_id, std::vector<std::int8_t>* storage,
+                 nav_msgs_msg_dds__OccupancyGrid_* msg) = delete;
 
 /// @brief Planar pose from a ROS pose; rejects non-finite values, quaternions whose norm is not
 /// 1 (+-1e-3) and rotations that are not about z.
@@ -63,5 +67,41 @@ geometry_msgs_msg_dds__PoseStamped_ pose_stamped_now(const Pose2D& p, const char
 void path_to_msg(const Path& path, const char* frame_id, int32_t sec, uint32_t nanosec,
                  std::vector<geometry_msgs_msg_dds__PoseStamped_>* storage,
                  nav_msgs_msg_dds__Path_* msg);
+
+/// @brief The first `n` bytes of a string received from outside, for messages ("..." when cut;
+/// "" for null).
+std::string clip_text(const char* s, std::size_t n = 64);
+
+/// @brief True when `frame` is null, empty or equal to `expected` (an empty frame_id means the
+/// receiver's frame).
+bool frame_matches(const char* frame, const std::string& expected);
+
+/// [bytes] longest request_id / robot_id / smoother accepted in a PlanRequest: a status echoes
+/// the ids, and a status history of 1000 huge ids would be a memory bomb.
+inline constexpr std::size_t kMaxIdLength = 256;
+
+/// @brief A validated PlanRequest (ids as received: empty id / robot are for the caller to fill).
+struct PlanRequestFields {
+  std::string request_id, robot_id, smoother;  ///< smoother: "", "original" or "proposed"
+  bool has_start = false;
+  Pose2D start{}, goal{};   ///< [m, rad]
+  double time_budget = 0;   ///< [s] in [0, 60], 0: the configured budget
+};
+
+/// @brief Why a PlanRequest was refused: the reason and the ids to answer under (cut to 64
+/// bytes when oversized, so the answer itself stays small).
+struct RequestRejection {
+  std::string request_id, robot_id, reason;
+};
+
+/**
+ * @brief Validates and converts a PlanRequest: ids and smoother at most kMaxIdLength bytes,
+ * poses in `frame_id` (or with an empty frame), finite poses with normalised rotations about z
+ * (pose_from_msg()), time_budget in [0, 60] s, smoother "", "original" or "proposed".
+ * @return the fields, or std::nullopt with `rejection` filled
+ */
+std::optional<PlanRequestFields> request_from_msg(const ffrs_msgs_msg_dds__PlanRequest_& msg,
+                                                  const std::string& frame_id,
+                                                  RequestRejection* rejection);
 
 }  // namespace ffrs::dds

@@ -202,4 +202,42 @@ std::optional<PlanRequestFields> request_from_msg(const ffrs_msgs_msg_dds__PlanR
   return r;
 }
 
+std::optional<MissionFields> mission_from_msg(const ffrs_msgs_msg_dds__Mission_& m,
+                                              const std::string& frame_id, std::string* error) {
+  auto fail = [&](std::string why) -> std::optional<MissionFields> {
+    *error = std::move(why);
+    return std::nullopt;
+  };
+  if (!frame_matches(m.target.header.frame_id, frame_id) ||
+      !frame_matches(m.water_source.header.frame_id, frame_id))
+    return fail("pose in unknown frame (expected '" + frame_id + "')");
+  MissionFields f;
+  std::string err;
+  const auto target = pose_from_msg(m.target.pose, &err);
+  if (!target) return fail("target: " + err);
+  f.target = *target;
+  const auto& wp = m.water_source.pose;
+  if (!std::isfinite(wp.position.x) || !std::isfinite(wp.position.y))
+    return fail("water source position is not finite");
+  f.water_source = {wp.position.x, wp.position.y};
+  if (m.water_source_has_heading) {
+    const auto src = pose_from_msg(wp, &err);
+    if (!src) return fail("water source: " + err);
+    f.water_source_has_heading = true;
+    f.water_source_yaw = src->yaw;
+  }
+  const std::pair<const char*, double> numbers[] = {
+      {"hose_length", m.hose_length}, {"gap_min", m.gap_min}, {"gap_max", m.gap_max},
+      {"shooter_speed", m.shooter_speed}, {"hose_speed", m.hose_speed}};
+  for (const auto& [name, v] : numbers)
+    if (!std::isfinite(v) || v < 0)
+      return fail(std::string(name) + " must be finite and >= 0 (0: the default)");
+  f.hose_length = m.hose_length;
+  f.gap_min = m.gap_min;
+  f.gap_max = m.gap_max;
+  f.shooter_speed = m.shooter_speed;
+  f.hose_speed = m.hose_speed;
+  return f;
+}
+
 }  // namespace ffrs::dds

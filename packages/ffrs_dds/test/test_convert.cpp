@@ -180,5 +180,43 @@ TEST(RequestFromMsg, AcceptsAValidRequestAndRejectsEachBadField) {
   EXPECT_LE(r.request_id.size(), 67u);  // answered under a clipped id
 }
 
+TEST(MissionFromMsg, AcceptsAValidMissionAndRejectsEachBadField) {
+  ffrs_msgs_msg_dds__Mission_ m{};
+  m.target = pose_stamped_now({170, 70, 0.785}, "map");
+  m.water_source = pose_stamped_now({35, 10, 0}, "map");
+  m.hose_length = 300;
+  std::string err;
+  auto f = mission_from_msg(m, "map", &err);
+  ASSERT_TRUE(f) << err;
+  EXPECT_NEAR(f->target.yaw, 0.785, 1e-9);
+  EXPECT_DOUBLE_EQ(f->water_source.x, 35);
+  EXPECT_FALSE(f->water_source_has_heading);
+  auto refused = [&](const ffrs_msgs_msg_dds__Mission_& q, const char* what) {
+    std::string e;
+    EXPECT_FALSE(mission_from_msg(q, "map", &e)) << what;
+    EXPECT_NE(e.find(what), std::string::npos) << e;
+  };
+  auto q = m;
+  q.target.pose.position.y = std::nan("");
+  refused(q, "target");
+  q = m;
+  q.water_source.pose.position.x = INFINITY;
+  refused(q, "water source");
+  q = m;
+  q.water_source_has_heading = true;
+  q.water_source.pose.orientation.w = 0;  // zero quaternion
+  refused(q, "water source");
+  q = m;
+  q.hose_length = std::nan("");
+  refused(q, "hose_length");
+  q = m;
+  q.gap_max = -1;
+  refused(q, "gap_max");
+  q = m;
+  std::string odom = "odom";
+  q.target.header.frame_id = odom.data();
+  refused(q, "frame");
+}
+
 }  // namespace
 }  // namespace ffrs::dds

@@ -448,36 +448,24 @@ void CoordinatorNode::handle_mission(const void* msg) {
     return;
   }
   std::string err;
-  auto target = dds::pose_from_msg(m.target.pose, &err);
-  if (!target) {
-    publish_status(id, MissionState::kRejected, "target: " + err);
-    return;
-  }
-  const auto& wp = m.water_source.pose;
-  if (!std::isfinite(wp.position.x) || !std::isfinite(wp.position.y)) {
-    publish_status(id, MissionState::kRejected, "water source position is not finite");
+  const auto f = dds::mission_from_msg(m, cfg_.frame_id, &err);
+  if (!f) {
+    publish_status(id, MissionState::kRejected, err);
     return;
   }
   MissionRequest rq;
   rq.mission_id = id;
   rq.shooter_pose = *shooter_pose_;
   rq.hose_pose = *hose_pose_;
-  rq.target = *target;
-  rq.water_source = {wp.position.x, wp.position.y};
-  if (m.water_source_has_heading) {
-    auto src = dds::pose_from_msg(wp, &err);
-    if (!src) {
-      publish_status(id, MissionState::kRejected, "water source: " + err);
-      return;
-    }
-    rq.water_source_has_heading = true;
-    rq.water_source_yaw = src->yaw;
-  }
-  if (m.hose_length > 0) rq.hose_length = m.hose_length;
-  if (m.gap_min > 0) rq.gap_min = m.gap_min;
-  if (m.gap_max > 0) rq.gap_max = m.gap_max;
-  if (m.shooter_speed > 0) rq.shooter_speed = m.shooter_speed;
-  if (m.hose_speed > 0) rq.hose_speed = m.hose_speed;
+  rq.target = f->target;
+  rq.water_source = f->water_source;
+  rq.water_source_has_heading = f->water_source_has_heading;
+  rq.water_source_yaw = f->water_source_yaw;
+  if (f->hose_length > 0) rq.hose_length = f->hose_length;
+  if (f->gap_min > 0) rq.gap_min = f->gap_min;
+  if (f->gap_max > 0) rq.gap_max = f->gap_max;
+  if (f->shooter_speed > 0) rq.shooter_speed = f->shooter_speed;
+  if (f->hose_speed > 0) rq.hose_speed = f->hose_speed;
   publish_status(id, MissionState::kPlanning, "");
   const MissionPlan plan = planner_->plan(rq, [this] { return newer_mission_waiting(); });
   if (plan.state != MissionState::kPlanned) {

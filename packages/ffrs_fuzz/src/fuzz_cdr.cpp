@@ -106,6 +106,18 @@ void use(const ffrs_msgs_msg_dds__Mission_& m, std::size_t) {
   header_checked(m.water_source.header);
   pose_checked(m.target.pose);
   if (m.water_source_has_heading) pose_checked(m.water_source.pose);
+  // The coordinator's validation of a mission's content (ffrs_dds/convert.hpp).
+  std::string err;
+  if (const auto f = ffrs::dds::mission_from_msg(m, "map", &err)) {
+    FFRS_FUZZ_CHECK(std::isfinite(f->target.x) && std::isfinite(f->target.y) &&
+                        std::isfinite(f->target.yaw) && std::isfinite(f->water_source.x) &&
+                        std::isfinite(f->water_source.y),
+                    "accepted mission with a non-finite pose");
+    for (double v : {f->hose_length, f->gap_min, f->gap_max, f->shooter_speed, f->hose_speed})
+      FFRS_FUZZ_CHECK(std::isfinite(v) && v >= 0, "accepted mission with a bad number");
+  } else {
+    FFRS_FUZZ_CHECK(!err.empty(), "mission rejected without a reason");
+  }
 }
 
 template <typename T>

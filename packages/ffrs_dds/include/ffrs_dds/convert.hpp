@@ -20,6 +20,7 @@
 #include "nav_msgs/msg/OccupancyGrid.h"
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "nav_msgs/msg/Path.h"
+#include "ffrs_msgs/msg/Mission.h"
 #include "ffrs_msgs/msg/PlanRequest.h"
 
 namespace ffrs::dds {
@@ -103,5 +104,26 @@ struct RequestRejection {
 std::optional<PlanRequestFields> request_from_msg(const ffrs_msgs_msg_dds__PlanRequest_& msg,
                                                   const std::string& frame_id,
                                                   RequestRejection* rejection);
+
+/// @brief The validated content of a Mission (its id and the coordinator's state are checked
+/// by the coordinator). Optional numbers are 0 when the message asks for the default.
+struct MissionFields {
+  Pose2D target{};                     ///< [m, rad] the shooter's pose at the fire
+  Point2 water_source{};               ///< [m]
+  bool water_source_has_heading = false;
+  double water_source_yaw = 0.0;       ///< [rad], when water_source_has_heading
+  double hose_length = 0.0;            ///< [m], 0: default (300)
+  double gap_min = 0.0, gap_max = 0.0; ///< [m], 0: default
+  double shooter_speed = 0.0, hose_speed = 0.0;  ///< [m/s], 0: default
+};
+
+/**
+ * @brief Validates and converts a Mission's content: target and water source in `frame_id` (or
+ * an empty frame), a finite target pose with a normalised rotation about z, a finite water
+ * source (with a valid rotation when it has a heading), lengths and speeds finite and >= 0.
+ * @return the fields, or std::nullopt with `error` set
+ */
+std::optional<MissionFields> mission_from_msg(const ffrs_msgs_msg_dds__Mission_& msg,
+                                              const std::string& frame_id, std::string* error);
 
 }  // namespace ffrs::dds

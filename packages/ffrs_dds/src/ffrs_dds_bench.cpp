@@ -20,6 +20,7 @@
 
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
+#include "ffrs_io/proc_status.hpp"
 #include "ffrs_io/map_io.hpp"
 #include "ffrs_io/problem_io.hpp"
 #include "ffrs_msgs/msg/PlanRequest.h"
@@ -31,19 +32,6 @@ extern char** environ;
 
 namespace {
 
-double rss_mib(pid_t pid, const char* field) {
-  std::ifstream f("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(f, line)) {
-    if (line.rfind(field, 0) == 0) {
-      std::istringstream is(line.substr(std::strlen(field)));
-      double kb = 0;
-      is >> kb;
-      return kb / 1024.0;
-    }
-  }
-  return -1;
-}
 
 double pct(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -208,8 +196,8 @@ int main(int argc, char** argv) {
                 pct(overhead, 0.5), pct(overhead, 0.9), pct(overhead, 0.99), pct(overhead, 1.0));
     std::printf("request -> path received [ms]: p50 %.2f p99 %.2f\n", pct(path_lat, 0.5),
                 pct(path_lat, 0.99));
-    std::printf("planner memory: VmRSS %.1f MiB, VmHWM (peak) %.1f MiB\n", rss_mib(pid, "VmRSS:"),
-                rss_mib(pid, "VmHWM:"));
+    std::printf("planner memory: VmRSS %.1f MiB, VmHWM (peak) %.1f MiB\n",
+                ffrs::io::proc_status_mib(pid, "VmRSS:"), ffrs::io::proc_status_mib(pid, "VmHWM:"));
     rc = lost == 0 ? 0 : 1;
   } catch (const ffrs::dds::DdsError& e) {
     std::fprintf(stderr, "ffrs_dds_bench: %s\n", e.what());

@@ -32,6 +32,7 @@
 #include "ffrs_core/collision_checker.hpp"
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
+#include "ffrs_io/proc_status.hpp"
 #include "ffrs_io/map_io.hpp"
 #include "ffrs_msgs/msg/PlanRequest.h"
 #include "ffrs_msgs/msg/PlanStatus.h"
@@ -43,20 +44,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// A field of /proc/<pid>/status in MiB (VmRSS:, VmHWM:), -1 when the process is gone.
-double proc_mib(pid_t pid, const char* field) {
-  std::ifstream f("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(f, line)) {
-    if (line.rfind(field, 0) == 0) {
-      std::istringstream is(line.substr(std::strlen(field)));
-      double kb = 0;
-      is >> kb;
-      return kb / 1024.0;
-    }
-  }
-  return -1;
-}
 
 bool alive(pid_t pid, bool child) {
   if (child) {
@@ -232,7 +219,7 @@ int main(int argc, char** argv) {
     statuses.answers().erase("map");
     const auto t_start = Clock::now();
     auto since = [&] { return std::chrono::duration<double>(Clock::now() - t_start).count(); };
-    auto sample_rss = [&] { rss.emplace_back(since(), proc_mib(pid, "VmRSS:")); };
+    auto sample_rss = [&] { rss.emplace_back(since(), ffrs::io::proc_status_mib(pid, "VmRSS:")); };
     sample_rss();
 
     auto send = [&](const std::string& id, const std::string& robot, const ffrs::Pose2D& s,
@@ -384,7 +371,7 @@ int main(int argc, char** argv) {
     ++failures;
   }
   // Memory.
-  const double hwm = proc_mib(pid, "VmHWM:");
+  const double hwm = ffrs::io::proc_status_mib(pid, "VmHWM:");
   std::vector<double> first, last, all;
   const double t_end = rss.empty() ? 0 : rss.back().first;
   for (const auto& [t, v] : rss) {

@@ -85,18 +85,7 @@ int run_client(const ClientOptions& o, std::ostream& out, std::ostream& err) {
   }
 
   // ---- wait for the planner: a matched reader on every topic we write, and its status writer
-  auto all_matched = [&]() {
-    for (const auto& w : writers) {
-      if (!writer_matched(w.first)) return false;
-    }
-    return reader_matched(status_reader);
-  };
-  while (!all_matched() && Clock::now() < deadline) std::this_thread::sleep_for(kPoll);
-  if (!all_matched()) {
-    for (const auto& w : writers) {
-      if (!writer_matched(w.first)) err << "no planner subscribed to " << w.second << "\n";
-    }
-    if (!reader_matched(status_reader)) err << "no planner publishes " << status_topic << "\n";
+  if (!wait_all_matched(writers, status_reader, status_topic, "planner", deadline, err)) {
     out << "timeout: no status received" << std::endl;
     return kExitTimeout;
   }

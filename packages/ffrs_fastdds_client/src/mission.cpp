@@ -144,18 +144,7 @@ int run_mission(const ClientOptions& o, std::ostream& out, std::ostream& err) {
   }
 
   // ---- wait for the coordinator: a reader on every topic we write, its status writer
-  auto all_matched = [&]() {
-    for (const auto& w : writers) {
-      if (!writer_matched(w.first)) return false;
-    }
-    return reader_matched(status_reader);
-  };
-  while (!all_matched() && Clock::now() < deadline) std::this_thread::sleep_for(kPoll);
-  if (!all_matched()) {
-    for (const auto& w : writers) {
-      if (!writer_matched(w.first)) err << "no coordinator subscribed to " << w.second << "\n";
-    }
-    if (!reader_matched(status_reader)) err << "no coordinator publishes " << status_topic << "\n";
+  if (!wait_all_matched(writers, status_reader, status_topic, "coordinator", deadline, err)) {
     out << "timeout: no coordinator found" << std::endl;
     return kExitTimeout;
   }

@@ -11,6 +11,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fstream>
 #include <ostream>
+#include <thread>
 
 #include "ffrs_fastdds_client/conversions.hpp"
 
@@ -92,6 +93,22 @@ bool writer_matched(fdds::DataWriter* w) {
 bool reader_matched(fdds::DataReader* r) {
   fdds::SubscriptionMatchedStatus st;
   return r->get_subscription_matched_status(st) == ReturnCode::RETCODE_OK && st.current_count > 0;
+}
+
+bool wait_all_matched(const std::vector<std::pair<fdds::DataWriter*, std::string>>& writers,
+                      fdds::DataReader* status_reader, const std::string& status_topic,
+                      const char* peer, Clock::time_point deadline, std::ostream& err) {
+  auto all_matched = [&]() {
+    for (const auto& w : writers)
+      if (!writer_matched(w.first)) return false;
+    return reader_matched(status_reader);
+  };
+  while (!all_matched() && Clock::now() < deadline) std::this_thread::sleep_for(kPoll);
+  if (all_matched()) return true;
+  for (const auto& w : writers)
+    if (!writer_matched(w.first)) err << "no " << peer << " subscribed to " << w.second << "\n";
+  if (!reader_matched(status_reader)) err << "no " << peer << " publishes " << status_topic << "\n";
+  return false;
 }
 
 std::string generated_id(const std::string& what) {

@@ -14,8 +14,11 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
+#include <ostream>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "nav_msgs/msg/PathPubSubTypes.h"
 
@@ -69,6 +72,13 @@ bool writer_matched(fdds::DataWriter* w);
 
 /// @brief True when at least one writer is matched to `r`.
 bool reader_matched(fdds::DataReader* r);
+
+/// @brief Waits until every writer (with its topic name) has a matched reader and the status
+/// reader a matched writer, or `deadline`; on timeout names each topic without a `peer` in
+/// `err` and returns false.
+bool wait_all_matched(const std::vector<std::pair<fdds::DataWriter*, std::string>>& writers,
+                      fdds::DataReader* status_reader, const std::string& status_topic,
+                      const char* peer, Clock::time_point deadline, std::ostream& err);
 
 /// @brief A fresh id "<what>/<pid>/<sec>.<nanosec>" (wall clock).
 std::string generated_id(const std::string& what);

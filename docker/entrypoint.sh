@@ -116,7 +116,7 @@ case "$component" in
         continue
       fi
       case "$a" in
-        --domain | --prefix | --topic | --frame | --exit-after) skip=1 ;;
+        --domain | --prefix | --topic | --frame | --exit-after | --keystore | --identity) skip=1 ;;
         -*) ;;
         *) has_map=1 ;;
       esac

@@ -7,8 +7,16 @@
 #                                 on docker/Dockerfile (or FILE only), shellcheck on the scripts,
 #                                 docker-compose config on docker/compose.yaml
 #   scripts/containers.sh build   podman build --pull=never --network host -> localhost/ffrs:latest
-#   scripts/containers.sh up      docker/compose.yaml up -d (podman system service + docker-compose)
-#   scripts/containers.sh down    compose down; nothing of the project is left running
+#   scripts/containers.sh up [--secure KEYSTORE] [SERVICE...]
+#                                 docker/compose.yaml up -d (podman system service + docker-compose);
+#                                 --secure (or FFRS_SECURE_KEYSTORE=KEYSTORE): the DDS Security
+#                                 variant, docker/compose.secure.yaml on top, with a deployment
+#                                 copy of the keystore (scripts/make_keystore.sh --out KEYSTORE)
+#                                 in the state folder: CA certificates, signed governance and the
+#                                 hq, planner, coordinator identities only (never the CA private
+#                                 keys), each key.pem owned by the image's user, mode 400
+#   scripts/containers.sh down    compose down; nothing of the project is left running, the
+#                                 deployment copy of the keystore is deleted
 #   scripts/containers.sh ps | logs [SERVICE] | compose ARGS... | run COMPONENT [ARGS...]
 #   scripts/containers.sh podman ARGS...   podman with this script's configuration
 # Environment: FFRS_CONTAINER_STATE (state folder, default /var/tmp/ffrs-containers),
@@ -23,6 +31,12 @@ PROJECT=${FFRS_COMPOSE_PROJECT:-ffrs}
 IMAGE=localhost/ffrs:latest
 BASE_IMAGE=localhost/bookworm-base
 COMPOSE_FILE="$REPO/docker/compose.yaml"
+SECURE_FILE="$REPO/docker/compose.secure.yaml"
+COMPOSE_ARGS=(-f "$COMPOSE_FILE")
+# Identities the secured deployment mounts (map_pub and mission run as hq).
+SECURE_IDS=(hq planner coordinator)
+# Deployment copy of the keystore for this compose project (outside the repository).
+SECURE_COPY="$STATE/keystore-$PROJECT"
 DOCKERFILELINT_VERSION=1.8.0
 # One podman API service per compose project (started and stopped around each compose command).
 SOCK="$STATE/podman-$PROJECT.sock"
@@ -169,6 +183,9 @@ cmd_lint() {
   if command -v docker-compose >/dev/null; then
     log "docker-compose config (docker/compose.yaml)"
     docker-compose -f "$COMPOSE_FILE" config -q || { log "compose.yaml is not valid"; rc=1; }
+    log "docker-compose config (docker/compose.yaml + docker/compose.secure.yaml)"
+    FFRS_KEYSTORE=/nonexistent docker-compose -f "$COMPOSE_FILE" -f "$SECURE_FILE" config -q ||
+      { log "compose.secure.yaml is not valid on top of compose.yaml"; rc=1; }
   else
     log "docker-compose is missing: run scripts/containers.sh setup first"
     rc=1
@@ -228,7 +245,7 @@ service_stop() {
 
 compose() {
   command -v docker-compose >/dev/null || die "docker-compose is missing: run scripts/containers.sh setup first"
-  DOCKER_HOST="unix://$SOCK" COMPOSE_PROJECT_NAME="$PROJECT" docker-compose -f "$COMPOSE_FILE" "$@"
+  DOCKER_HOST="unix://$SOCK" COMPOSE_PROJECT_NAME="$PROJECT" docker-compose "${COMPOSE_ARGS[@]}" "$@"
 }
 
 # Runs one compose command with the podman service up, and stops the service afterwards.
@@ -240,10 +257,61 @@ with_service() {
   return "$rc"
 }
 
+# secure_copy KEYSTORE: the deployment copy of KEYSTORE in $SECURE_COPY. The container user
+# (not root, not the keystore's owner) must read its identity's key.pem, which make_keystore.sh
+# creates mode 600 for the user who ran it: the copy's keys belong to the image's uid, mode 400.
+# Only what the services mount is copied: ca/{identity,permissions}_ca.pem, governance.p7s and
+# SECURE_IDS' cert.pem, key.pem, permissions.p7s; never KEYSTORE/private (the CA keys).
+secure_copy() {
+  local ks=$1 f id uid gid
+  [ -d "$ks" ] || die "--secure $ks: no such keystore folder (scripts/make_keystore.sh --out $ks)"
+  ks=$(cd "$ks" && pwd)
+  case "$ks" in
+    "$SECURE_COPY" | "$SECURE_COPY"/*) die "--secure $ks: that is the deployment copy itself; name the keystore made by make_keystore.sh" ;;
+  esac
+  for f in ca/identity_ca.pem ca/permissions_ca.pem governance.p7s; do
+    [ -r "$ks/$f" ] || die "--secure $ks: $f missing or unreadable (not a keystore of scripts/make_keystore.sh?)"
+  done
+  for id in "${SECURE_IDS[@]}"; do
+    for f in cert.pem key.pem permissions.p7s; do
+      [ -r "$ks/$id/$f" ] || die "--secure $ks: identity '$id': $id/$f missing or unreadable"
+    done
+  done
+  uid=$(pm run --rm --network none --entrypoint id "$IMAGE" -u) || die "cannot read the uid of $IMAGE"
+  gid=$(pm run --rm --network none --entrypoint id "$IMAGE" -g) || die "cannot read the gid of $IMAGE"
+  [ "$uid" != 0 ] || die "$IMAGE runs as root: refusing to deploy keys for it"
+  $SUDO rm -rf "$SECURE_COPY"
+  (
+    umask 022
+    $SUDO mkdir -p "$SECURE_COPY/ca"
+    $SUDO install -m 644 "$ks/ca/identity_ca.pem" "$ks/ca/permissions_ca.pem" "$SECURE_COPY/ca/"
+    $SUDO install -m 644 "$ks/governance.p7s" "$SECURE_COPY/governance.p7s"
+    for id in "${SECURE_IDS[@]}"; do
+      $SUDO mkdir -p "$SECURE_COPY/$id"
+      $SUDO install -m 644 "$ks/$id/cert.pem" "$ks/$id/permissions.p7s" "$SECURE_COPY/$id/"
+      $SUDO install -m 400 -o "$uid" -g "$gid" "$ks/$id/key.pem" "$SECURE_COPY/$id/key.pem"
+    done
+  ) || die "cannot write the deployment copy of the keystore in $SECURE_COPY"
+  log "keystore $ks deployed to $SECURE_COPY (${SECURE_IDS[*]}; key.pem uid $uid mode 400; no CA keys)"
+}
+
 cmd_up() {
   need_conf
+  local secure=${FFRS_SECURE_KEYSTORE:-}
+  if [ "${1:-}" = "--secure" ]; then
+    { [ $# -ge 2 ] && [ -n "$2" ]; } || die "up --secure needs a keystore folder (scripts/make_keystore.sh --out DIR)"
+    secure=$2
+    shift 2
+  fi
   pm image exists "$IMAGE" || die "no image $IMAGE: run scripts/containers.sh build first"
-  log "compose up -d (project $PROJECT, domain ${FFRS_DOMAIN:-0})"
+  if [ -n "$secure" ]; then
+    secure_copy "$secure"
+    export FFRS_KEYSTORE="$SECURE_COPY"
+    COMPOSE_ARGS+=(-f "$SECURE_FILE")
+    log "compose up -d, DDS Security (project $PROJECT, domain ${FFRS_DOMAIN:-0}, keystore $SECURE_COPY)"
+  else
+    log "compose up -d (project $PROJECT, domain ${FFRS_DOMAIN:-0})"
+  fi
   with_service up -d --no-build "$@" || die "compose up failed"
 }
 
@@ -254,6 +322,10 @@ cmd_down() {
   local left
   left=$(pm ps -a --filter "label=com.docker.compose.project=$PROJECT" --format '{{.Names}}')
   [ -z "$left" ] || die "containers left after compose down: $left"
+  if [ -e "$SECURE_COPY" ]; then
+    $SUDO rm -rf "$SECURE_COPY" || die "cannot delete the deployment keystore $SECURE_COPY"
+    log "deployment keystore $SECURE_COPY deleted"
+  fi
 }
 
 main() {

@@ -6,9 +6,16 @@
 #   errors), compose up on a private DDS domain, the one-shot mission service must succeed, a
 #   mission and a plan request injected from the HOST with the host-built tools, the received
 #   routes checked (docker/test/check_routes.py), compose down, nothing left running.
+#   Then the secured variant (DDS Security, docker/compose.secure.yaml) in the same run, own
+#   compose project and domain: a fresh keystore (scripts/make_keystore.sh) in a temporary folder
+#   outside the repository, secured compose up (scripts/containers.sh up --secure), the secured
+#   one-shot mission, from the host hq's mission planned and its routes checked, an unsecured
+#   mission without outcome (exit 3) and not logged by the coordinator, the hose robot's mission
+#   refused, hq's plan request planned, an unsecured one unanswered; compose down, nothing left.
 # Exits 0 when every check passes, 1 with the reason otherwise (also when podman cannot run).
-# Environment: FFRS_TEST_DOMAIN (default 85), FFRS_CONTAINER_STATE (scripts/containers.sh),
-#   FFRS_TEST_WORK (default out/test_containers).
+# Environment: FFRS_TEST_DOMAIN (default 85), FFRS_TEST_SECURE_DOMAIN (secured phases,
+#   default 88; 0-230), FFRS_TEST_SECURE=0 (skip the secured phases), FFRS_CONTAINER_STATE
+#   (scripts/containers.sh), FFRS_TEST_WORK (default out/test_containers).
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -23,9 +30,11 @@ export CYCLONEDDS_URI="file://$REPO/config/cyclonedds-loopback.xml"
 export FASTRTPS_DEFAULT_PROFILES_FILE="$REPO/config/fastdds-loopback.xml"
 
 T_START=$SECONDS
+T_SECURE=-1
 PHASES=()
 FAILURES=()
 UP=0
+KEYSTORE=""
 
 fail() {
   echo "test_containers: FAIL: $*" >&2
@@ -57,8 +66,10 @@ summary() {
     "$CS" logs >"$WORK/logs/compose.log" 2>&1 || true
     "$CS" down >/dev/null 2>&1 || true
   fi
+  if [ -n "$KEYSTORE" ]; then rm -rf "$KEYSTORE"; fi
   echo "=== phases"
   printf '  %s\n' "${PHASES[@]}"
+  if [ "$T_SECURE" -ge 0 ]; then echo "  secured total  $((SECONDS - T_SECURE)) s"; fi
   echo "  total          $((SECONDS - T_START)) s"
   if [ ${#FAILURES[@]} -gt 0 ] || [ $rc -ne 0 ]; then
     echo "test_containers: ${#FAILURES[@]} failure(s):" >&2
@@ -174,46 +185,57 @@ p_oneshot() {
   done
 }
 
-# From the host: host-built ffrs_mission against the coordinator container.
-p_host_mission() {
-  local out="$WORK/routes" rc=0 t0
+# host_mission ID [ffrs_mission options...]: the host-built ffrs_mission sends a mission
+# (target 100,15,0) to the coordinator container; the outcome must be planned, all four routes
+# received and checked (docker/test/check_routes.py). Log: $WORK/mission-ID.log.
+host_mission() {
+  local id=$1 out="$WORK/routes-$1" log="$WORK/mission-$1.log" rc=0 t0
+  shift
   rm -rf "$out"
   mkdir -p "$out"
   t0=$(date +%s%N)
-  timeout 90 "$HOST_MISSION" --domain "$FFRS_DOMAIN" --id host1 --shooter-pose 12,14,0 \
-    --hose-pose 4,14,0 --target 100,15,0 --source 10,5 --timeout 60 --out "$out" \
-    >"$WORK/host-mission.log" 2>&1 || rc=$?
-  cat "$WORK/host-mission.log"
-  echo "host mission: $((($(date +%s%N) - t0) / 1000000)) ms from start to outcome"
-  check "host mission exits 0 (exit $rc)" test "$rc" -eq 0
-  check "host mission status planned" grep -q "^state: planned" "$WORK/host-mission.log"
+  timeout 90 "$HOST_MISSION" --domain "$FFRS_DOMAIN" --id "$id" --shooter-pose 12,14,0 \
+    --hose-pose 4,14,0 --target 100,15,0 --source 10,5 --timeout 60 --out "$out" "$@" \
+    >"$log" 2>&1 || rc=$?
+  cat "$log"
+  echo "mission $id: $((($(date +%s%N) - t0) / 1000000)) ms from start to outcome"
+  check "mission $id exits 0 (exit $rc)" test "$rc" -eq 0
+  check "mission $id status planned" grep -q "^state: planned" "$log"
   for r in shooter hose rollback laid_hose; do
-    check "route $r received" grep -q "^$r route: received" "$WORK/host-mission.log"
+    check "mission $id: route $r received" grep -q "^$r route: received" "$log"
   done
   if [ ! -s "$out/shooter.csv" ] || [ ! -s "$out/hose.csv" ]; then
-    fail "shooter/hose routes missing in $out"
+    fail "mission $id: shooter/hose routes missing in $out"
     return 0
   fi
-  check "shooter route: curvature, spacing, start, target pose" python3 docker/test/check_routes.py \
+  check "mission $id: shooter route: curvature, spacing, start, target pose" python3 docker/test/check_routes.py \
     "$out/shooter.csv" --name shooter --start 12,14,0 --end 100,15,0
-  check "hose robot route: curvature, spacing, start, stops behind the shooter" python3 docker/test/check_routes.py \
+  check "mission $id: hose robot route: curvature, spacing, start, stops behind the shooter" python3 docker/test/check_routes.py \
     "$out/hose.csv" --name hose --start 4,14,0 --behind "$out/shooter.csv"
-  check "rollback route: curvature, spacing" python3 docker/test/check_routes.py \
+  check "mission $id: rollback route: curvature, spacing" python3 docker/test/check_routes.py \
     "$out/rollback.csv" --name rollback
 }
 
-# From the host: host-built ffrs_goal against the planner container.
-p_host_goal() {
-  local rc=0
+# From the host: host-built ffrs_mission against the coordinator container.
+p_host_mission() { host_mission host1; }
+
+# host_goal NAME [ffrs_goal options...]: the host-built ffrs_goal asks the planner container
+# for 20,10,90 -> 262,118,-90; status ok and the received path checked. Log: $WORK/goal-NAME.log.
+host_goal() {
+  local name=$1 log="$WORK/goal-$1.log" rc=0
+  shift
   timeout 60 "$HOST_GOAL" --domain "$FFRS_DOMAIN" --x 262 --y 118 --yaw -90 --start 20,10,90 \
-    --timeout 30 --path-out "$WORK/plan.csv" >"$WORK/host-goal.log" 2>&1 || rc=$?
-  cat "$WORK/host-goal.log"
-  check "host plan request exits 0 (exit $rc)" test "$rc" -eq 0
-  check "host plan request: status ok" grep -q "^status: ok" "$WORK/host-goal.log"
-  [ -s "$WORK/plan.csv" ] || { fail "planner path not written to $WORK/plan.csv"; return 0; }
-  check "planner path: curvature, spacing, start, goal pose" python3 docker/test/check_routes.py \
-    "$WORK/plan.csv" --name plan --start 20,10,90 --end 262,118,-90
+    --timeout 30 --path-out "$WORK/plan-$name.csv" "$@" >"$log" 2>&1 || rc=$?
+  cat "$log"
+  check "plan request $name exits 0 (exit $rc)" test "$rc" -eq 0
+  check "plan request $name: status ok" grep -q "^status: ok" "$log"
+  [ -s "$WORK/plan-$name.csv" ] || { fail "planner path not written to $WORK/plan-$name.csv"; return 0; }
+  check "plan request $name: path curvature, spacing, start, goal pose" python3 docker/test/check_routes.py \
+    "$WORK/plan-$name.csv" --name plan --start 20,10,90 --end 262,118,-90
 }
+
+# From the host: host-built ffrs_goal against the planner container.
+p_host_goal() { host_goal host; }
 
 p_down() {
   "$CS" down
@@ -228,6 +250,105 @@ p_down() {
     test -z "$(pgrep -f "conmon .*$STATE/storage" || true)"
 }
 
+# ---- Secured variant (DDS Security): docker/compose.yaml + docker/compose.secure.yaml ----
+
+SECURE_COPY() { echo "$STATE/keystore-$FFRS_COMPOSE_PROJECT"; }
+
+p_secure_up() {
+  KEYSTORE=$(mktemp -d /tmp/ffrs-test-keystore.XXXXXX)
+  case "$KEYSTORE" in "$REPO" | "$REPO"/*) echo "keystore $KEYSTORE inside the repository" >&2; return 1 ;; esac
+  "$REPO/scripts/make_keystore.sh" --out "$KEYSTORE" --force >"$WORK/make_keystore.log" 2>&1 ||
+    { cat "$WORK/make_keystore.log" >&2; return 1; }
+  echo "keystore: $KEYSTORE"
+  "$CS" down >/dev/null 2>&1 || true  # leftovers of an earlier, interrupted run
+  # Bad input is refused with the reason, before anything starts.
+  local rc=0 out
+  out=$("$CS" up --secure "$KEYSTORE/nowhere" 2>&1) || rc=$?
+  check "up --secure with a missing keystore: exit 1 naming it (exit $rc)" \
+    test "$rc" -eq 1 -a -n "$(grep -F "$KEYSTORE/nowhere: no such keystore folder" <<<"$out")"
+  rc=0
+  out=$("$CS" up --secure "$KEYSTORE/ca" 2>&1) || rc=$?
+  check "up --secure with a folder that is no keystore: exit 1 (exit $rc)" \
+    test "$rc" -eq 1 -a -n "$(grep "governance.p7s missing" <<<"$out")"
+  UP=1
+  "$CS" up --secure "$KEYSTORE" || return 1
+  # The deployment copy: no CA private keys, each key.pem readable by the image's user only.
+  local copy uid
+  copy=$(SECURE_COPY)
+  uid=$("$CS" podman run --rm --network none --entrypoint id localhost/ffrs:latest -u)
+  check "deployment keystore $copy exists" test -d "$copy"
+  check "deployment keystore holds no CA private key" \
+    test -z "$(find "$copy" -name '*ca_key*' -o -name private)"
+  check "deployment keystore holds only hq, planner, coordinator" \
+    test "$(find "$copy" -mindepth 1 -maxdepth 1 -type d -printf '%f\n' | sort | tr '\n' ' ')" = "ca coordinator hq planner "
+  for id in hq planner coordinator; do
+    check "deployed $id/key.pem: owner uid $uid, mode 400" \
+      test "$(stat -c '%u %a' "$copy/$id/key.pem")" = "$uid 400"
+  done
+}
+
+p_secure_checks() {
+  local s c out
+  # What each container sees of the keystore: CA certificates, governance, its own identity.
+  for s in map_pub:hq planner:planner coordinator:coordinator; do
+    c="${FFRS_COMPOSE_PROJECT}_${s%%:*}_1"
+    out=$("$CS" podman exec "$c" sh -c 'cd /opt/ffrs/keystore && find . -type f | sort | tr "\n" " "' 2>&1)
+    check "container ${s%%:*} sees only ca/, governance.p7s and ${s##*:}/ ($out)" test "$out" = \
+      "./ca/identity_ca.pem ./ca/permissions_ca.pem ./governance.p7s ./${s##*:}/cert.pem ./${s##*:}/key.pem ./${s##*:}/permissions.p7s "
+    out=$("$CS" podman exec "$c" sh -c 'find / -xdev -name "*_ca_key.pem" 2>/dev/null | head -1')
+    check "container ${s%%:*}: no CA private key anywhere" test -z "$out"
+  done
+  out=$("$CS" podman exec "${FFRS_COMPOSE_PROJECT}_planner_1" cat /opt/ffrs/keystore/planner/key.pem 2>&1 | head -1)
+  check "planner container reads its own key as uid 10001" test "$out" = "-----BEGIN PRIVATE KEY-----"
+}
+
+p_secure_mission() {
+  local rc out clog
+  # headquarters: planned, routes checked
+  host_mission sec-hq --keystore "$KEYSTORE" --identity hq
+  # unsecured: the coordinator never sees it (no outcome, exit 3)
+  rc=0
+  out=$(timeout 30 "$HOST_MISSION" --domain "$FFRS_DOMAIN" --id sec-open --shooter-pose 12,14,0 \
+    --hose-pose 4,14,0 --target 100,15,0 --source 10,5 --timeout 5 2>&1) || rc=$?
+  echo "$out" >"$WORK/mission-sec-open.log"
+  check "unsecured mission: no outcome, exit 3 (exit $rc)" test "$rc" -eq 3
+  check "unsecured mission: timeout reported" grep -q "timeout" "$WORK/mission-sec-open.log"
+  # the hose robot: authenticated, but not allowed to publish missions
+  rc=0
+  out=$(timeout 30 "$HOST_MISSION" --domain "$FFRS_DOMAIN" --id sec-hose --shooter-pose 12,14,0 \
+    --hose-pose 4,14,0 --target 100,15,0 --source 10,5 --timeout 10 \
+    --keystore "$KEYSTORE" --identity hose 2>&1) || rc=$?
+  echo "$out" >"$WORK/mission-sec-hose.log"
+  cat "$WORK/mission-sec-hose.log"
+  check "hose robot's mission refused: exit 1 (exit $rc)" test "$rc" -eq 1
+  check "hose robot's mission refused: Not Allowed By Security on ffrs/mission" \
+    grep -q "ffrs/mission.*Not Allowed By Security" "$WORK/mission-sec-hose.log"
+  "$CS" podman logs "${FFRS_COMPOSE_PROJECT}_coordinator_1" >"$WORK/coordinator-after.log" 2>&1 || true
+  clog="$WORK/coordinator-after.log"
+  check "coordinator logged hq's mission" grep -qF "[sec-hq]" "$clog"
+  check "coordinator logged the one-shot mission" grep -qF "[demo-secure]" "$clog"
+  check "coordinator logged nothing of the unsecured mission" test -z "$(grep -F "sec-open" "$clog" || true)"
+  check "coordinator logged nothing of the hose robot's mission" test -z "$(grep -F "sec-hose" "$clog" || true)"
+  check "coordinator still running" test "$(container_state "${FFRS_COMPOSE_PROJECT}_coordinator_1" | cut -d' ' -f1)" = running
+}
+
+p_secure_plan() {
+  local rc=0 plog
+  host_goal sec-hq --keystore "$KEYSTORE" --identity hq --id sec-goal-hq
+  timeout 30 "$HOST_GOAL" --domain "$FFRS_DOMAIN" --x 262 --y 118 --yaw -90 --start 20,10,90 \
+    --timeout 5 --id sec-goal-open >"$WORK/goal-sec-open.log" 2>&1 || rc=$?
+  check "unsecured plan request: no status, exit 3 (exit $rc)" test "$rc" -eq 3
+  "$CS" podman logs "${FFRS_COMPOSE_PROJECT}_planner_1" >"$WORK/planner-after.log" 2>&1 || true
+  plog="$WORK/planner-after.log"
+  check "planner logged hq's request" grep -qF "[sec-goal-hq]" "$plog"
+  check "planner logged nothing of the unsecured request" test -z "$(grep -F "sec-goal-open" "$plog" || true)"
+}
+
+p_secure_down() {
+  p_down
+  check "deployment keystore $(SECURE_COPY) deleted" test ! -e "$(SECURE_COPY)"
+}
+
 mkdir -p "$WORK"
 phase setup p_setup
 phase lint p_lint
@@ -239,3 +360,17 @@ phase one-shot p_oneshot
 phase host-mission p_host_mission
 phase host-plan p_host_goal
 phase compose-down p_down
+
+if [ "${FFRS_TEST_SECURE:-1}" != 0 ]; then
+  T_SECURE=$SECONDS
+  export FFRS_COMPOSE_PROJECT=ffrstestsec
+  export FFRS_DOMAIN=${FFRS_TEST_SECURE_DOMAIN:-88}
+  WORK="$WORK/secure"
+  mkdir -p "$WORK"
+  phase secure-up p_secure_up
+  phase secure-oneshot p_oneshot
+  phase secure-checks p_secure_checks
+  phase secure-mission p_secure_mission
+  phase secure-plan p_secure_plan
+  phase secure-down p_secure_down
+fi

@@ -269,7 +269,19 @@ p_secure_up() {
   rc=0
   out=$("$CS" up --secure "$KEYSTORE/ca" 2>&1) || rc=$?
   check "up --secure with a folder that is no keystore: exit 1 (exit $rc)" \
-    test "$rc" -eq 1 -a -n "$(grep "governance.p7s missing" <<<"$out")"
+    test "$rc" -eq 1 -a -n "$(grep "ca/identity_ca.pem missing or unreadable (not a keystore" <<<"$out")"
+  # A keystore without the coordinator's key: refused naming the file.
+  local partial="$KEYSTORE.partial"
+  rm -rf "$partial"
+  cp -a "$KEYSTORE" "$partial"
+  rm -f "$partial/coordinator/key.pem"
+  rc=0
+  out=$("$CS" up --secure "$partial" 2>&1) || rc=$?
+  rm -rf "$partial"
+  check "up --secure without coordinator/key.pem: exit 1 naming it (exit $rc)" \
+    test "$rc" -eq 1 -a -n "$(grep "identity 'coordinator': coordinator/key.pem missing" <<<"$out")"
+  check "nothing started by the refused up --secure" \
+    test -z "$("$CS" podman ps -a --format '{{.Names}}' --filter "label=com.docker.compose.project=$FFRS_COMPOSE_PROJECT")"
   UP=1
   "$CS" up --secure "$KEYSTORE" || return 1
   # The deployment copy: no CA private keys, each key.pem readable by the image's user only.

@@ -201,9 +201,12 @@ host_mission() {
   echo "mission $id: $((($(date +%s%N) - t0) / 1000000)) ms from start to outcome"
   check "mission $id exits 0 (exit $rc)" test "$rc" -eq 0
   check "mission $id status planned" grep -q "^state: planned" "$log"
+  # ffrs_mission's route table: one row per route with its length, or "NAME NOT received".
   for r in shooter hose rollback laid_hose; do
-    check "mission $id: route $r received" grep -q "^$r route: received" "$log"
+    check "mission $id: route $r received" grep -qE "^$r +[0-9.]+ m +[0-9]+ " "$log"
   done
+  check "mission $id: no route missing" test -z "$(grep "NOT received" "$log" || true)"
+  check "mission $id: ffrs_mission's own route checks passed" grep -q "^checks: passed" "$log"
   if [ ! -s "$out/shooter.csv" ] || [ ! -s "$out/hose.csv" ]; then
     fail "mission $id: shooter/hose routes missing in $out"
     return 0
@@ -292,7 +295,7 @@ p_secure_up() {
   check "deployment keystore holds no CA private key" \
     test -z "$(find "$copy" -name '*ca_key*' -o -name private)"
   check "deployment keystore holds only hq, planner, coordinator" \
-    test "$(find "$copy" -mindepth 1 -maxdepth 1 -type d -printf '%f\n' | sort | tr '\n' ' ')" = "ca coordinator hq planner "
+    test "$(find "$copy" -mindepth 1 -maxdepth 1 -type d -printf '%f\n' | LC_ALL=C sort | tr '\n' ' ')" = "ca coordinator hq planner "
   for id in hq planner coordinator; do
     check "deployed $id/key.pem: owner uid $uid, mode 400" \
       test "$(stat -c '%u %a' "$copy/$id/key.pem")" = "$uid 400"
@@ -300,13 +303,15 @@ p_secure_up() {
 }
 
 p_secure_checks() {
-  local s c out
+  local s c out want id
   # What each container sees of the keystore: CA certificates, governance, its own identity.
   for s in map_pub:hq planner:planner coordinator:coordinator; do
     c="${FFRS_COMPOSE_PROJECT}_${s%%:*}_1"
-    out=$("$CS" podman exec "$c" sh -c 'cd /opt/ffrs/keystore && find . -type f | sort | tr "\n" " "' 2>&1)
-    check "container ${s%%:*} sees only ca/, governance.p7s and ${s##*:}/ ($out)" test "$out" = \
-      "./ca/identity_ca.pem ./ca/permissions_ca.pem ./governance.p7s ./${s##*:}/cert.pem ./${s##*:}/key.pem ./${s##*:}/permissions.p7s "
+    id=${s##*:}
+    out=$("$CS" podman exec "$c" sh -c 'cd /opt/ffrs/keystore && find . -type f | LC_ALL=C sort | tr "\n" " "' 2>&1)
+    want=$(printf '%s\n' ./ca/identity_ca.pem ./ca/permissions_ca.pem ./governance.p7s \
+      "./$id/cert.pem" "./$id/key.pem" "./$id/permissions.p7s" | LC_ALL=C sort | tr '\n' ' ')
+    check "container ${s%%:*} sees only ca/, governance.p7s and $id/ ($out)" test "$out" = "$want"
     out=$("$CS" podman exec "$c" sh -c 'find / -xdev -name "*_ca_key.pem" 2>/dev/null | head -1')
     check "container ${s%%:*}: no CA private key anywhere" test -z "$out"
   done
@@ -327,9 +332,9 @@ p_secure_mission() {
   check "unsecured mission: timeout reported" grep -q "timeout" "$WORK/mission-sec-open.log"
   # the hose robot: authenticated, but not allowed to publish missions
   rc=0
-  out=$(timeout 30 "$HOST_MISSION" --domain "$FFRS_DOMAIN" --id sec-hose --shooter-pose 12,14,0 \
-    --hose-pose 4,14,0 --target 100,15,0 --source 10,5 --timeout 10 \
-    --keystore "$KEYSTORE" --identity hose 2>&1) || rc=$?
+  # (no --shooter-pose: the hose robot may not publish the shooter's pose either)
+  out=$(timeout 30 "$HOST_MISSION" --domain "$FFRS_DOMAIN" --id sec-hose --target 100,15,0 \
+    --source 10,5 --timeout 10 --keystore "$KEYSTORE" --identity hose 2>&1) || rc=$?
   echo "$out" >"$WORK/mission-sec-hose.log"
   cat "$WORK/mission-sec-hose.log"
   check "hose robot's mission refused: exit 1 (exit $rc)" test "$rc" -eq 1

@@ -12,6 +12,7 @@ publisher; without any map it is retried the given number of times and then reje
 """
 import argparse
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -115,6 +116,19 @@ def main():
               os.path.join(inst, "share", "ffrs_tools", "maps", "petrochem.yaml") in maplog,
               "map-pub without a map publishes the install folder's default map on FFRS_DOMAIN")
         check(f"domain {dom}" in open(logs["coordinator"]).read(), "coordinator on FFRS_DOMAIN")
+        # Secured map-pub (docker/compose.secure.yaml) without a map file: the values of
+        # --keystore/--identity are not taken for the map; the default map is published.
+        ks = os.path.join(tmp, "keystore")
+        k = subprocess.run([os.path.join(a.repo, "scripts", "make_keystore.sh"), "--out", ks,
+                            "--identities", "hq"], capture_output=True, text=True, timeout=60)
+        check(k.returncode == 0, f"make_keystore.sh for the secured map-pub ({k.stderr.strip()})")
+        r = run(["map-pub", "--prefix", prefix + "sec/", "--keystore", ks, "--identity", "hq",
+                 "--exit-after", "1"], timeout=60, FFRS_DOMAIN=dom)
+        print(r.stdout, r.stderr)
+        check(r.returncode == 0 and
+              os.path.join(inst, "share", "ffrs_tools", "maps", "petrochem.yaml") in r.stdout + r.stderr,
+              f"secured map-pub without a map publishes the default map ({r.returncode})")
+        shutil.rmtree(ks)  # holds CA private keys
         # Nobody answers on this prefix: the mission times out (exit 3) and is not retried.
         t0 = time.monotonic()
         r = run(["mission", "--prefix", prefix + "nomap/", "--id", "ep2", "--target", "120,15,0",

@@ -213,30 +213,39 @@ int main(int argc, char** argv) {
       std::printf("checks: %s\n", ok ? "passed" : "FAILED");
       return ok;
     };
+    // Statuses already published (transient local: earlier missions, or an earlier attempt with
+    // this id) are history, not the answer to this mission: drain them before writing.
+    {
+      auto quiet_since = std::chrono::steady_clock::now();
+      const auto drain_end = quiet_since + std::chrono::milliseconds(300);
+      while (std::chrono::steady_clock::now() < drain_end &&
+             std::chrono::steady_clock::now() - quiet_since < std::chrono::milliseconds(100)) {
+        bool any = false;
+        ffrs::dds::take_each<ffrs_msgs_msg_dds__MissionStatus_>(st_r, [&](const auto&) {
+          any = true;
+        });
+        if (any) quiet_since = std::chrono::steady_clock::now();
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    }
     const auto t0 = std::chrono::steady_clock::now();
     dds_write(w, &m);
     const auto end = t0 + std::chrono::duration<double>(timeout);
     while (std::chrono::steady_clock::now() < end) {
-      void* s[16] = {nullptr};
-      dds_sample_info_t in[16];
-      const dds_return_t n = dds_take(st_r, s, in, 16, 16);
       int final_state = -1;
-      for (int i = 0; i < n; ++i) {
-        if (!in[i].valid_data) continue;
-        const auto* st = static_cast<const ffrs_msgs_msg_dds__MissionStatus_*>(s[i]);
-        if (!st->mission_id || id != st->mission_id) continue;
-        if (st->state < 2) continue;  // accepted, planning
-        final_state = st->state;
-        std::printf("mission: %s\nstate: %s\n", id.c_str(), st->state_name);
-        if (st->reason && st->reason[0]) std::printf("reason: %s\n", st->reason);
+      ffrs::dds::take_each<ffrs_msgs_msg_dds__MissionStatus_>(st_r, [&](const auto& st) {
+        if (final_state >= 0 || !st.mission_id || id != st.mission_id) return;
+        if (st.state < 2) return;  // accepted, planning
+        final_state = st.state;  // the first final answer is the outcome
+        std::printf("mission: %s\nstate: %s\n", id.c_str(), st.state_name);
+        if (st.reason && st.reason[0]) std::printf("reason: %s\n", st.reason);
         std::printf("plan time: %.1f ms\nshooter route: %.1f m\nhose robot route: %.1f m\n"
                     "rollback: %.1f m\nhose used: %.1f m\n",
-                    st->plan_ms, st->shooter_length, st->hose_length_route, st->rollback_length,
-                    st->hose_used);
-      }
-      if (n > 0) dds_return_loan(st_r, s, n);
+                    st.plan_ms, st.shooter_length, st.hose_length_route, st.rollback_length,
+                    st.hose_used);
+      });
       if (final_state == 2) return report(route_r, map_r) ? 0 : 1;
-      if (final_state >= 0) return final_state == 2 ? 0 : 1;
+      if (final_state >= 0) return 1;
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     std::printf("timeout: no outcome for mission %s\n", id.c_str());

@@ -4,7 +4,7 @@ Python processes could not send 50 requests per second). CTest sets the loopback
 configurations.
 
   load      50 plan requests per second for --duration s (10 s in the default test run, 60 s
-            for the benchmark: docs/REPORT_faults.md) over 5 robot ids, random collision-free
+            for the benchmark: the README, "Reliability") over 5 robot ids, random collision-free
             poses of config/maps/petrochem.yaml: every request gets exactly one status, the
             latest request of every robot is served (not superseded), the planner stays up,
             its memory stays under 1 GiB and grows by less than 64 MiB, it shuts down cleanly.

@@ -28,7 +28,7 @@ add_test(NAME faults_map_update
     ${FFRS_FAULTS_ARGS} --work ${CMAKE_CURRENT_BINARY_DIR}/faults_map_update --domain 62)
 set_tests_properties(faults_map_update PROPERTIES ENVIRONMENT "${FFRS_ENV}" TIMEOUT 180)
 
-# Load (50 requests/s; 10 s here, the 60 s run is in docs/REPORT_faults.md) and oversized input.
+# Load (50 requests/s; 10 s here, the 60 s run is in the README, "Reliability") and oversized input.
 add_test(NAME load_and_limits
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_load.py
     --dds-bin ${FFRS_DDS_BIN} --repo ${FFRS_REPO} --work ${CMAKE_CURRENT_BINARY_DIR}/load

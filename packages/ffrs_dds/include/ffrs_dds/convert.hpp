@@ -36,7 +36,7 @@ struct MapLimits {
 
 /// @brief [bytes] estimated memory of one map cell in a planner: the received message, the
 /// converted grid, the distance field, the traversability components and the obstacle
-/// heuristic's per-cell arrays of two planners (measured, see docs/REPORT_faults.md).
+/// heuristic's per-cell arrays of two planners (measured: README, "Reliability").
 inline constexpr std::int64_t kMapBytesPerCell = 48;
 
 /// @brief Validates and converts an OccupancyGrid; std::nullopt with a reason on bad input

@@ -29,6 +29,9 @@ using namespace detail;  // NOLINT(google-build-using-namespace): Session and he
 // MissionStatus.state (idl/ffrs_msgs/msg/MissionStatus.idl); states below kPlanned are
 // intermediate (accepted, planning).
 constexpr std::uint8_t kStatePlanned = 2;
+// A mission that no status answers is written again after this long, at most kMaxResends times.
+constexpr auto kResendAfter = std::chrono::milliseconds(1500);
+constexpr int kMaxResends = 5;
 constexpr double kTargetTolerance = 1e-3;  // [m]
 
 double ms_between(Clock::time_point a, Clock::time_point b) {
@@ -163,18 +166,22 @@ int run_mission(const ClientOptions& o, std::ostream& out, std::ostream& err) {
     }
     return true;
   };
-  if (map) {
-    auto msg = to_occupancy_grid(*map, now_stamp());
-    if (!write_acked(map_writer, &msg, map_topic)) return kExitUsage;
-  }
-  if (mo.shooter_pose) {
-    auto msg = to_pose_stamped(*mo.shooter_pose, now_stamp());
-    if (!write_acked(shooter_writer, &msg, shooter_pose_topic)) return kExitUsage;
-  }
-  if (mo.hose_pose) {
-    auto msg = to_pose_stamped(*mo.hose_pose, now_stamp());
-    if (!write_acked(hose_writer, &msg, hose_pose_topic)) return kExitUsage;
-  }
+  auto write_inputs = [&]() {
+    if (map) {
+      auto msg = to_occupancy_grid(*map, now_stamp());
+      if (!write_acked(map_writer, &msg, map_topic)) return false;
+    }
+    if (mo.shooter_pose) {
+      auto msg = to_pose_stamped(*mo.shooter_pose, now_stamp());
+      if (!write_acked(shooter_writer, &msg, shooter_pose_topic)) return false;
+    }
+    if (mo.hose_pose) {
+      auto msg = to_pose_stamped(*mo.hose_pose, now_stamp());
+      if (!write_acked(hose_writer, &msg, hose_pose_topic)) return false;
+    }
+    return true;
+  };
+  if (!write_inputs()) return kExitUsage;
 
   // ---- routes and statuses already received are the history of earlier missions
   auto take_routes = [&]() {
@@ -212,7 +219,9 @@ int run_mission(const ClientOptions& o, std::ostream& out, std::ostream& err) {
   out << "mission: " << mission_id << std::endl;
 
   fm::MissionStatus_ status;
-  bool have_status = false;
+  bool have_status = false, answered = false;
+  auto last_write = t_written;
+  int resends = 0;
   while (!have_status && Clock::now() < deadline) {
     status_reader->wait_for_unread_message(to_duration(kPoll));
     take_routes();
@@ -220,12 +229,38 @@ int run_mission(const ClientOptions& o, std::ostream& out, std::ostream& err) {
     fdds::SampleInfo info;
     while (!have_status && status_reader->take_next_sample(&s, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data || s.mission_id() != mission_id) continue;
+      answered = true;
       if (s.state() < kStatePlanned) {
         err << "coordinator: " << mission_id << " " << s.state_name() << "\n";
         continue;
       }
+      // A sample written before the coordinator's reader had matched this writer is lost (a
+      // volatile reader starts at the writer's next sample): when the coordinator says it has
+      // no map or pose although this client sent them, send them and the mission again.
+      const bool inputs_lost =
+          s.state() != kStatePlanned &&
+          ((map && s.reason().rfind("no map received yet", 0) == 0) ||
+           ((mo.shooter_pose || mo.hose_pose) && s.reason().rfind("no pose received yet", 0) == 0));
+      if (inputs_lost && resends < kMaxResends) {
+        ++resends;
+        err << "the coordinator missed this client's map or poses (" << s.reason()
+            << "): sending them and mission " << mission_id << " again\n";
+        if (!write_inputs()) return kExitUsage;
+        last_write = Clock::now();
+        mission_writer->write(&mission);
+        continue;
+      }
       status = s;
       have_status = true;
+    }
+    // The coordinator answers "accepted" on receipt. Silence means the mission was written
+    // before the coordinator's reader had matched this writer back (a volatile reader then
+    // never gets it): write it again, a few times.
+    if (!answered && resends < kMaxResends && Clock::now() - last_write > kResendAfter) {
+      ++resends;
+      last_write = Clock::now();
+      err << "no answer yet from the coordinator: writing mission " << mission_id << " again\n";
+      mission_writer->write(&mission);
     }
   }
   if (!have_status) {

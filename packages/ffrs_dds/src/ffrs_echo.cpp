@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdio>
 
+#include "ffrs_dds/cli_security.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_msgs/msg/PlanStatus.h"
 #include "nav_msgs/msg/Path.h"
@@ -15,9 +16,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--prefix", prefix, "topic prefix after rt/");
   ffrs::dds::SecurityConfig security;
-  app.add_option("--keystore", security.keystore,
-                 "DDS Security keystore folder (scripts/make_keystore.sh); unsecured without");
-  app.add_option("--identity", security.identity, "identity in the keystore (hq, shooter, ...)");
+  ffrs::dds::add_security_options(app, &security);
   app.add_option("--count", count, "exit after this many messages (0: never)");
   app.add_option("--timeout", timeout, "exit after this many seconds (0: never)");
   CLI11_PARSE(app, argc, argv);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ffrs_dds/convert.hpp"
+#include "ffrs_dds/cli_security.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_io/pose_text.hpp"
 #include "ffrs_msgs/msg/PlanRequest.h"
@@ -59,9 +60,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--prefix", prefix, "topic prefix after rt/");
   ffrs::dds::SecurityConfig security;
-  app.add_option("--keystore", security.keystore,
-                 "DDS Security keystore folder (scripts/make_keystore.sh); unsecured without");
-  app.add_option("--identity", security.identity, "identity in the keystore (hq, shooter, ...)");
+  ffrs::dds::add_security_options(app, &security);
   app.add_option("--frame", frame, "frame_id of the poses");
   app.add_option("--timeout", timeout, "seconds to wait for the status");
   app.add_option("--path-out", path_out, "write the received path as CSV (seq,x,y,yaw)");

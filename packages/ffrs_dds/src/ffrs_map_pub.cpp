@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "ffrs_dds/convert.hpp"
+#include "ffrs_dds/cli_security.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_io/map_io.hpp"
 #include "nav_msgs/msg/OccupancyGrid.h"
@@ -19,9 +20,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--prefix", prefix, "topic prefix after rt/ (test isolation)");
   ffrs::dds::SecurityConfig security;
-  app.add_option("--keystore", security.keystore,
-                 "DDS Security keystore folder (scripts/make_keystore.sh); unsecured without");
-  app.add_option("--identity", security.identity, "identity in the keystore (hq, shooter, ...)");
+  ffrs::dds::add_security_options(app, &security);
   app.add_option("--topic", topic, "topic name after rt/<prefix>");
   app.add_option("--frame", frame, "frame_id of the map");
   app.add_option("--exit-after", exit_after, "exit after this many seconds (0: until a signal)");

@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "ffrs_dds/convert.hpp"
+#include "ffrs_dds/cli_security.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_io/pose_text.hpp"
 #include "mission_report.hpp"
@@ -60,9 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--prefix", prefix, "topic prefix after rt/");
   ffrs::dds::SecurityConfig security;
-  app.add_option("--keystore", security.keystore,
-                 "DDS Security keystore folder (scripts/make_keystore.sh); unsecured without");
-  app.add_option("--identity", security.identity, "identity in the keystore (hq, shooter, ...)");
+  ffrs::dds::add_security_options(app, &security);
   app.add_option("--timeout", timeout, "seconds to wait for the outcome");
   app.add_option("--out", out, "folder for the received routes (CSV)");
   std::string picture;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <limits>
 
 namespace ffrs {
 namespace {
@@ -110,11 +112,21 @@ struct HybridAStar::Impl {
   std::vector<ArcSegment> check_prims;  // finer primitives of the enclosure check
   std::shared_ptr<const CollisionChecker> enc_checker;  // enclosure check model
   double enc_step = 0.1;
+  std::size_t sparse_stride = 1;  // samples per check of the backward reachability search
   std::vector<Node> nodes;
   std::vector<OpenItem> open;
   BinTable bins;
   BinTable back_bins;  // enclosure check
   std::vector<Pose2D> back_queue;
+  // Backward cost-to-go (goal-rooted Dijkstra over reversed primitives).
+  struct CostNode {
+    double x, y, yaw, g;
+    bool settled;
+  };
+  std::vector<CostNode> cost_nodes;
+  std::vector<std::pair<double, std::int32_t>> cost_open;  // min-heap with std::greater
+  BinTable cost_bins;
+  bool reach_closed = false;  // the backward search exhausted the goal's reachable bins
   int bins_x, bins_y;
   double origin_x, origin_y;
 
@@ -153,6 +165,7 @@ struct HybridAStar::Impl {
       pr.end_dyaw = pr.kappa * p.step;
       prims.push_back(std::move(pr));
     }
+    sparse_stride = static_cast<std::size_t>(std::max(1.0, std::floor(0.4 / check_step)));
     // The enclosure check must not call a reachable goal enclosed: it uses three times the
     // curvature levels and bins of half the size and heading; its step stays 1.5 bin diagonals
     // long so that every primitive leaves its bin.
@@ -189,12 +202,29 @@ struct HybridAStar::Impl {
            static_cast<std::uint64_t>(bx);
   }
 
-  // Checks a primitive from pose n; true when every sample is free.
-  bool primitive_free(const Node& n, const Primitive& pr) const {
-    const double c = std::cos(n.yaw), s = std::sin(n.yaw);
+  // Checks a primitive from pose (x0, y0, yaw0); true when every sample is free (the start pose
+  // itself is not checked).
+  bool primitive_free(double x0, double y0, double yaw0, const Primitive& pr) const {
+    const double c = std::cos(yaw0), s = std::sin(yaw0);
     for (const auto& smp : pr.samples) {
-      const double x = n.x + c * smp.dx - s * smp.dy;
-      const double y = n.y + s * smp.dx + c * smp.dy;
+      const double x = x0 + c * smp.dx - s * smp.dy;
+      const double y = y0 + s * smp.dx + c * smp.dy;
+      const double yc = c * smp.cos_dyaw - s * smp.sin_dyaw;
+      const double ys = s * smp.cos_dyaw + c * smp.sin_dyaw;
+      if (!checker->pose_free_cs(x, y, yc, ys)) return false;
+    }
+    return true;
+  }
+
+  // As primitive_free, on every `sparse_stride`-th sample and the end pose only: it can only
+  // accept more, which keeps a reachability set built with it a superset of the exact one.
+  bool primitive_free_sparse(double x0, double y0, double yaw0, const Primitive& pr) const {
+    const double c = std::cos(yaw0), s = std::sin(yaw0);
+    const std::size_t n = pr.samples.size();
+    for (std::size_t k = sparse_stride - 1; k < n + sparse_stride - 1; k += sparse_stride) {
+      const auto& smp = pr.samples[std::min(k, n - 1)];
+      const double x = x0 + c * smp.dx - s * smp.dy;
+      const double y = y0 + s * smp.dx + c * smp.dy;
       const double yc = c * smp.cos_dyaw - s * smp.sin_dyaw;
       const double ys = s * smp.cos_dyaw + c * smp.sin_dyaw;
       if (!checker->pose_free_cs(x, y, yc, ys)) return false;
@@ -224,7 +254,95 @@ struct HybridAStar::Impl {
   double heuristic(double x, double y, double yaw, const Pose2D& goal) {
     const double hd = dubins_distance({x, y, yaw}, goal, radius);
     const double hg = h2d.cost(x, y);
+    // Once the goal's backward-reachable set is known to be closed, states outside it are
+    // dead ends (+inf).
+    if (reach_closed) {
+      const std::int32_t i = cost_bins.find(bin_of(x, y, yaw));
+      if (i < 0 || !cost_nodes[i].settled) return std::numeric_limits<double>::infinity();
+    }
     return std::max(hd, hg);
+  }
+
+  // Backward reachability of the goal over the search's own bins and footprint (Dijkstra order,
+  // so that a budget-limited run covers the cheapest neighbourhood): a predecessor r of a
+  // settled state q is the pose from which primitive pr ends at q; r counts when r and the
+  // primitive are free (sparse check: a superset). Settles at most `backward_budget` bins; when
+  // the set is exhausted first, reach_closed is set and every bin outside it is a dead end.
+  void build_cost_to_go(const Pose2D& goal, std::chrono::steady_clock::time_point deadline,
+                        std::size_t* settled) {
+    cost_nodes.clear();
+    cost_open.clear();
+    cost_bins.clear();
+    const std::greater<std::pair<double, std::int32_t>> cmp;
+    const GridMap& grid = map->grid;
+    auto seed = [&](const Pose2D& q, double g) {
+      const std::uint64_t b = bin_of(q.x, q.y, q.yaw);
+      std::int32_t& slot = cost_bins.at(b);
+      if (slot >= 0 && cost_nodes[slot].g <= g) return;
+      if (slot < 0) {
+        slot = static_cast<std::int32_t>(cost_nodes.size());
+        cost_nodes.push_back({q.x, q.y, q.yaw, g, false});
+      } else {
+        cost_nodes[slot] = {q.x, q.y, q.yaw, g, false};
+      }
+      cost_open.push_back({g, slot});
+      std::push_heap(cost_open.begin(), cost_open.end(), cmp);
+    };
+    seed(goal, 0.0);
+    // The forward search ends with a Dubins shot, whose last piece may be shorter than a
+    // primitive: poses a fraction of a step back along each primitive's arc reach the goal too.
+    for (const Primitive& pr : prims) {
+      const int n = static_cast<int>(pr.samples.size());
+      for (int k = 1; k < n; ++k) {
+        const double d = pr.length * k / n;
+        const Pose2D q = propagate(goal, pr.kappa, -d);
+        if (!grid.contains(q.x, q.y) || !checker->pose_free(q)) break;
+        seed({q.x, q.y, normalize_angle(q.yaw)}, pr.cost * d / pr.length);
+      }
+    }
+    std::size_t n_settled = 0;
+    bool exhausted = true;
+    while (!cost_open.empty()) {
+      std::pop_heap(cost_open.begin(), cost_open.end(), cmp);
+      const auto [gq, qi] = cost_open.back();
+      cost_open.pop_back();
+      if (cost_nodes[qi].settled || gq > cost_nodes[qi].g) continue;
+      if (n_settled >= static_cast<std::size_t>(p.backward_budget) ||
+          ((n_settled & 255) == 255 && std::chrono::steady_clock::now() > deadline)) {
+        exhausted = false;
+        break;
+      }
+      cost_nodes[qi].settled = true;
+      ++n_settled;
+      const CostNode q = cost_nodes[qi];
+      for (const Primitive& pr : prims) {
+        double ryaw = q.yaw - pr.end_dyaw;
+        if (ryaw > kPi) ryaw -= kTwoPi;
+        if (ryaw <= -kPi) ryaw += kTwoPi;
+        const double c = std::cos(ryaw), sn = std::sin(ryaw);
+        const double rx = q.x - (c * pr.end_dx - sn * pr.end_dy);
+        const double ry = q.y - (sn * pr.end_dx + c * pr.end_dy);
+        if (!grid.contains(rx, ry)) continue;
+        const std::uint64_t b = bin_of(rx, ry, ryaw);
+        const double g = q.g + pr.cost;
+        const std::int32_t existing = cost_bins.find(b);
+        if (existing >= 0 && (cost_nodes[existing].settled || cost_nodes[existing].g <= g)) continue;
+        if (!checker->pose_free_cs(rx, ry, c, sn) || !primitive_free_sparse(rx, ry, ryaw, pr))
+          continue;
+        std::int32_t idx = existing;
+        if (idx < 0) {
+          idx = static_cast<std::int32_t>(cost_nodes.size());
+          cost_nodes.push_back({rx, ry, ryaw, g, false});
+          cost_bins.at(b) = idx;
+        } else {
+          cost_nodes[idx] = {rx, ry, ryaw, g, false};
+        }
+        cost_open.push_back({g, idx});
+        std::push_heap(cost_open.begin(), cost_open.end(), cmp);
+      }
+    }
+    reach_closed = exhausted;
+    *settled = n_settled;
   }
 
   // Backward reachability from the goal with reversed primitives. Returns true when the set of
@@ -233,7 +351,8 @@ struct HybridAStar::Impl {
   // Reachability from `from` with the enclosure model: backwards (states that reach `from`
   // driving forward) or forwards. True when that set is exhausted within the budget without
   // meeting `other`'s bin, i.e. `from` is enclosed.
-  bool enclosed(const Pose2D& from, const Pose2D& other, bool backwards, std::size_t* visited) {
+  bool enclosed(const Pose2D& from, const Pose2D& other, bool backwards, std::size_t budget,
+                std::size_t* visited) {
     const double dir = backwards ? -1.0 : 1.0;
     const Pose2D goal = from, start = other;
     back_bins.clear();
@@ -243,7 +362,7 @@ struct HybridAStar::Impl {
     const std::uint64_t start_bin = check_bin_of(start.x, start.y, start.yaw);
     std::size_t head = 0;
     while (head < back_queue.size()) {
-      if (back_bins.size() > static_cast<std::size_t>(p.enclosure_budget)) {
+      if (back_bins.size() > budget) {
         *visited = back_bins.size();
         return false;
       }
@@ -256,7 +375,10 @@ struct HybridAStar::Impl {
         const std::uint64_t b = check_bin_of(r.x, r.y, r.yaw);
         if (back_bins.find(b) >= 0) continue;
         bool free = true;
-        const int n = std::max(1, static_cast<int>(std::ceil(pr.length / enc_step)));
+        // Poses at most 0.35 m apart: sparser than the model's own step, so the set can only
+        // grow (a verdict "enclosed" stays sound) and a thin wall still stops the footprint.
+        const int n =
+            std::max(1, static_cast<int>(std::ceil(pr.length / std::max(enc_step, 0.35))));
         for (int k = 1; k <= n && free; ++k)
           free = enc_checker->pose_free(propagate(q, pr.kappa, dir * pr.length * k / n));
         if (!free) continue;
@@ -280,6 +402,7 @@ struct HybridAStar::Impl {
     nodes.clear();
     open.clear();
     bins.clear();
+    reach_closed = false;
     h2d.reset({goal.x, goal.y}, {start.x, start.y});
     if (!h2d.connected(start.x, start.y, goal.x, goal.y)) {
       res.status = SearchStatus::kNoPath;
@@ -330,20 +453,51 @@ struct HybridAStar::Impl {
         res.reason = "expansion budget of " + std::to_string(p.max_expansions) + " exhausted";
         break;
       }
-      if (!enclosure_checked && res.expansions > static_cast<std::size_t>(p.enclosure_check_after)) {
+      const bool first_check =
+          !enclosure_checked && res.expansions > static_cast<std::size_t>(p.enclosure_check_after);
+      const bool recheck = p.enclosure_recheck_after > 0 &&
+                           res.expansions == static_cast<std::size_t>(p.enclosure_recheck_after) + 1;
+      if (first_check || recheck) {
         enclosure_checked = true;
         std::size_t visited = 0;
-        if (enclosed(goal, start, true, &visited)) {
+        const std::size_t budget = static_cast<std::size_t>(
+            first_check ? p.enclosure_budget : p.enclosure_recheck_budget);
+        if (enclosed(goal, start, true, budget, &visited)) {
           res.status = SearchStatus::kNoPath;
           res.reason = "the goal pose can only be reached from an enclosed area (" +
                        std::to_string(visited) + " states) that does not contain the start";
           break;
         }
-        if (enclosed(start, goal, false, &visited)) {
+        if (enclosed(start, goal, false, budget, &visited)) {
           res.status = SearchStatus::kNoPath;
           res.reason = "from the start pose only an enclosed area (" + std::to_string(visited) +
                        " states) can be reached, without the goal";
           break;
+        }
+      }
+
+      if (p.backward_after > 0 && res.expansions == static_cast<std::size_t>(p.backward_after) &&
+          (build_cost_to_go(goal, deadline, &res.backward_bins), reach_closed)) {
+        // Re-rank the open list; states that cannot reach the goal leave it.
+        std::size_t kept = 0;
+        for (const OpenItem& o : open) {
+          const Node& n = nodes[o.node];
+          if (n.closed || bins.find(n.bin) != o.node) continue;
+          const double h = heuristic(n.x, n.y, n.yaw, goal);
+          if (!std::isfinite(h)) continue;
+          open[kept++] = {n.g + weight * h, h, o.node};
+        }
+        open.resize(kept);
+        std::make_heap(open.begin(), open.end());
+        if (!std::isfinite(heuristic(cur.x, cur.y, cur.yaw, goal))) {
+          if (open.empty()) {
+            res.status = SearchStatus::kNoPath;
+            res.reason = "the goal pose can only be reached from " +
+                         std::to_string(res.backward_bins) +
+                         " states at the search margin, none of which the search reached";
+            break;
+          }
+          continue;  // this state cannot reach the goal either
         }
       }
 
@@ -396,7 +550,7 @@ struct HybridAStar::Impl {
           const Node& e = nodes[existing];
           if (e.closed || e.g <= g) continue;
         }
-        if (!primitive_free(base, pr)) continue;
+        if (!primitive_free(base.x, base.y, base.yaw, pr)) continue;
         const double h = heuristic(nx, ny, nyaw, goal);
         if (!std::isfinite(h)) continue;
         const std::int32_t idx = static_cast<std::int32_t>(nodes.size());
@@ -406,6 +560,10 @@ struct HybridAStar::Impl {
         std::push_heap(open.begin(), open.end());
       }
     }
+    if (res.status == SearchStatus::kNoPath && res.reason.empty() && reach_closed)
+      res.reason = "the goal pose can only be reached from " + std::to_string(res.backward_bins) +
+                   " states at the search margin; the search explored all of them it could reach (" +
+                   std::to_string(res.expansions) + " expansions) without a connection";
     if (res.status == SearchStatus::kNoPath && res.reason.empty())
       res.reason = "every reachable state was explored (" + std::to_string(res.expansions) +
                    " expansions) without a collision-free connection to the goal";

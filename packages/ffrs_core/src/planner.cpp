@@ -54,6 +54,12 @@ bool validate(const PlannerParams& p, std::string* error) {
   if (s.enclosure_check_after < 0) return fail("search.enclosure_check_after must be >= 0");
   if (s.enclosure_budget < 1 || s.enclosure_budget > 10000000)
     return fail("search.enclosure_budget must be in [1, 1e7]");
+  if (s.enclosure_recheck_after < 0) return fail("search.enclosure_recheck_after must be >= 0");
+  if (s.enclosure_recheck_budget < 1 || s.enclosure_recheck_budget > 10000000)
+    return fail("search.enclosure_recheck_budget must be in [1, 1e7]");
+  if (s.backward_after < 0) return fail("search.backward_after must be >= 0");
+  if (s.backward_budget < 1 || s.backward_budget > 10000000)
+    return fail("search.backward_budget must be in [1, 1e7]");
   if (!(s.analytic_every >= 1e-3 && s.analytic_every <= 1e6)) return fail("search.analytic_every must be in [1e-3, 1e6] m");
   if (s.max_expansions < 1) return fail("search.max_expansions must be positive");
   if (!(s.time_budget > 0 && s.time_budget <= 3600)) return fail("search.time_budget must be in (0, 3600] s");
@@ -77,6 +83,7 @@ bool validate(const PlannerParams& p, std::string* error) {
     return fail("tight_margin must be in [validation_margin, collision_margin] m");
   if (!(p.tight_kappa_margin >= 0 && p.tight_kappa_margin <= p.kappa_margin))
     return fail("tight_kappa_margin must be in [0, kappa_margin]");
+  if (!(p.normal_share > 0 && p.normal_share <= 1)) return fail("normal_share must be in (0, 1]");
   if (!(p.tight_step > 0 && p.tight_step <= 20)) return fail("tight_step must be in (0, 20] m");
   if (!(p.max_heading_error > 0 && p.max_heading_error <= kPi)) return fail("max_heading_error must be in (0, pi] rad");
   return true;
@@ -124,6 +131,12 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
     tp.step = params_.tight_step;
     tp.curvature_steps = params_.search.curvature_steps + 1;
     tp.enclosure_check_after = 1;  // the normal search already failed: check at once
+    // A second, larger enclosure check once the retry has not succeeded quickly: its verdict is
+    // final, and it costs only the retries that need many expansions.
+    if (tp.enclosure_recheck_after == 0) tp.enclosure_recheck_after = 5000;
+    // Its backward reachability runs on the search bins, whose representatives can miss a
+    // narrow connection; the retry is the last word, so it relies on the finer enclosure check.
+    tp.backward_after = 0;
     const double ktight = (1.0 - params_.tight_kappa_margin) * kmax;
     tight_search_ = std::make_unique<HybridAStar>(map_, tight_checker_, tp, ktight,
                                                   check_step_for(params_.tight_margin), heuristic);
@@ -240,12 +253,18 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
                    time_budget > 0 && std::isfinite(time_budget) ? std::min(time_budget, 3600.0)
                                                                  : params_.search.time_budget));
   std::vector<ArcSegment> segs;
-  SearchResult sr = run_search(false, start, goal, deadline, cancel, &segs);
-  if (sr.status == SearchStatus::kNoPath && tight_search_ && clock::now() < deadline) {
+  const auto normal_deadline =
+      tight_search_ ? t0 + std::chrono::duration_cast<clock::duration>(
+                               (deadline - t0) * params_.normal_share)
+                    : deadline;
+  SearchResult sr = run_search(false, start, goal, normal_deadline, cancel, &segs);
+  const bool retry = sr.status == SearchStatus::kNoPath || sr.status == SearchStatus::kTimeout ||
+                     sr.status == SearchStatus::kExpansionLimit;
+  if (retry && tight_search_ && clock::now() < deadline) {
     std::vector<ArcSegment> tight_segs;
     SearchResult tr = run_search(true, start, goal, deadline, cancel, &tight_segs);
     tr.expansions += sr.expansions;
-    if (tr.status == SearchStatus::kNoPath) tr.reason = sr.reason + "; tight retry: " + tr.reason;
+    if (tr.status != SearchStatus::kOk) tr.reason = sr.reason + "; tight retry: " + tr.reason;
     sr = std::move(tr);
     segs = std::move(tight_segs);
   }

@@ -87,9 +87,39 @@ TEST(HybridAStar, GoalFacingAWallAtItsBackIsNoPathQuickly) {
 TEST(HybridAStar, TimeBudgetIsHonoured) {
   SearchParams sp;
   sp.enclosure_check_after = 0;
+  sp.backward_after = 0;
   Fixture f(test::make_grid(400, 400, 1.0, {{0, 399, 0, 1}}), 0.19, sp);
   const auto r = f.search->search({200, 200, 0}, {200, 3.3, kPi / 2}, Clock::now() + std::chrono::milliseconds(50));
   EXPECT_EQ(r.status, SearchStatus::kTimeout);
+}
+
+TEST(HybridAStar, ClosedBackwardReachabilityEndsTheSearchAtOnce) {
+  // The same unreachable goal (its back 1.2 m from a wall) with the enclosure check off: the
+  // backward reachability at the search margin finds the goal's few predecessors, none of them
+  // reached, and ends the search long before the budget instead of flooding 400 m x 400 m.
+  SearchParams sp;
+  sp.enclosure_check_after = 0;
+  sp.backward_after = 50;
+  Fixture f(test::make_grid(400, 400, 1.0, {{0, 399, 0, 1}}), 0.19, sp);
+  const auto t0 = Clock::now();
+  const auto r = f.search->search({200, 200, 0}, {200, 3.3, kPi / 2}, Clock::now() + std::chrono::seconds(20));
+  EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.reason;
+  EXPECT_NE(r.reason.find("search margin"), std::string::npos) << r.reason;
+  EXPECT_LT(r.expansions, 100u);
+  EXPECT_GT(r.backward_bins, 0u);
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 5.0);
+}
+
+TEST(HybridAStar, OpenBackwardReachabilityKeepsTheSearchGoing) {
+  // A reachable goal behind a wall: the backward set is not closed within its budget and the
+  // search still finds the detour (nothing is pruned).
+  SearchParams sp;
+  sp.backward_after = 20;
+  sp.backward_budget = 2000;
+  Fixture f(test::make_grid(80, 60, 1.0, {{38, 41, 0, 40}}), 0.19, sp);
+  const auto r = f.search->search({10, 10, 0}, {70, 10, -kPi / 2}, Clock::now() + std::chrono::seconds(5));
+  ASSERT_EQ(r.status, SearchStatus::kOk) << r.reason;
+  EXPECT_EQ(r.backward_bins, 2000u);
 }
 
 TEST(SampleSegments, EqualSpacingAndExactEnds) {

@@ -111,6 +111,48 @@ TEST(Planner, OriginalModeWithoutFallbackMayReturnInvalidButProposedNever) {
   }
 }
 
+// A wall across a 0.1 m grid with one 2.2 m gap: the 2.0 m wide robot passes with a 0.08 m
+// margin, not with the normal search's 0.15 m.
+GridMap gap_wall(int left_cells) {
+  const int w = left_cells + 200, h = 400, wx = left_cells;
+  return test::make_grid(w, h, 0.1, {{wx, wx + 9, 0, 188}, {wx, wx + 9, 211, h - 1}});
+}
+
+TEST(Planner, MarginBlockedPassageIsSolvedByTheTightRetry) {
+  auto ctx = test::make_context(gap_wall(240));
+  PlannerParams p;
+  p.tight_margin = 0.08;
+  const Pose2D s{8, 20.0, 0}, g{40, 20.0, 0};
+  const PlanResult ok = Planner(ctx, p).plan(s, g);
+  ASSERT_EQ(ok.status, PlanStatus::kOk) << ok.reason;
+  const PathEvaluation e = evaluate_path(ctx->grid, p.robot.footprint, 0.2, ok.path, s, g);
+  EXPECT_FALSE(e.erroneous);
+  EXPECT_FALSE(e.collision);
+  EXPECT_FALSE(e.reverse);
+  p.tight_retry = false;
+  const PlanResult no = Planner(ctx, p).plan(s, g);
+  EXPECT_EQ(no.status, PlanStatus::kNoPath) << no.reason;
+}
+
+TEST(Planner, NormalSearchOutOfItsShareLeavesTimeForTheTightRetry) {
+  // 60 m x 40 m before the wall: flooding it at the normal margin takes longer than the budget.
+  // With the whole budget for the normal search the request times out; with half of it, the
+  // tight retry gets the other half and drives through the gap.
+  auto ctx = test::make_context(gap_wall(600));
+  PlannerParams p;
+  p.tight_margin = 0.08;
+  p.search.time_budget = 0.4;
+  p.search.backward_after = 0;
+  p.search.escalate_every = 0;
+  const Pose2D s{30, 20.0, 0}, g{75, 20.0, 0};
+  p.normal_share = 1.0;
+  const PlanResult all = Planner(ctx, p).plan(s, g);
+  EXPECT_EQ(all.status, PlanStatus::kTimeout) << all.reason;
+  p.normal_share = 0.5;
+  const PlanResult half = Planner(ctx, p).plan(s, g);
+  ASSERT_EQ(half.status, PlanStatus::kOk) << half.reason;
+}
+
 TEST(Planner, StartEqualsGoal) {
   Planner pl(test::make_context(plant()), PlannerParams{});
   const auto r = pl.plan({5, 5, 0}, {5, 5, 0});

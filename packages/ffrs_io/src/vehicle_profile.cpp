@@ -25,7 +25,11 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"max_expansions", number(&s.max_expansions)},
              {"time_budget", number(&s.time_budget)},
              {"enclosure_check_after", number(&s.enclosure_check_after)},
-             {"enclosure_budget", number(&s.enclosure_budget)}};
+             {"enclosure_budget", number(&s.enclosure_budget)},
+             {"enclosure_recheck_after", number(&s.enclosure_recheck_after)},
+             {"enclosure_recheck_budget", number(&s.enclosure_recheck_budget)},
+             {"backward_after", number(&s.backward_after)},
+             {"backward_budget", number(&s.backward_budget)}};
   SmootherParams& m = p.smoother;
   smoother_ = {{"mode", text(&mode_)},
                {"w_obstacle", number(&m.w_obstacle)},
@@ -47,6 +51,7 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"validation_margin", number(&p.validation_margin)},
              {"max_heading_error", number(&p.max_heading_error)},
              {"tight_retry", boolean(&p.tight_retry)},
+             {"normal_share", number(&p.normal_share)},
              {"tight_margin", number(&p.tight_margin)},
              {"tight_step", number(&p.tight_step)},
              {"tight_kappa_margin", number(&p.tight_kappa_margin)},

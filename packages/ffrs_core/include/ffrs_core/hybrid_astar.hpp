@@ -45,6 +45,19 @@ struct SearchParams {
   /// Expansions after which the planner checks whether the goal is enclosed (0 = never).
   int enclosure_check_after = 2000;
   int enclosure_budget = 5000;    ///< bins the backward enclosure check may visit
+  /// A second, larger enclosure check after this many expansions (0 = none) with
+  /// `enclosure_recheck_budget` bins: a goal pocket too large for the first check is still
+  /// found before the budget runs out, at a cost only hard queries pay.
+  int enclosure_recheck_after = 0;
+  int enclosure_recheck_budget = 20000;
+  /// Expansions after which a goal-rooted Dijkstra search over the reversed primitives (same
+  /// bins, same footprint) supplies a third heuristic term, the cost-to-go of the bins it
+  /// settles and its frontier cost for the others (0 = never). It steers hard queries out of
+  /// dead ends near the goal (a wrong heading there costs a loop that Dubins ignores), and when
+  /// it exhausts the goal's backward-reachable bins without the start's, the search ends at once
+  /// with kNoPath instead of flooding the map.
+  int backward_after = 3000;
+  int backward_budget = 10000;    ///< bins the backward reachability search may settle
 };
 
 /// @brief Outcome of one search.
@@ -61,6 +74,7 @@ struct SearchResult {
   double length = 0.0;               ///< [m]
   std::size_t expansions = 0;
   std::size_t heuristic_cells = 0;  ///< cells settled by the 2-D heuristic
+  std::size_t backward_bins = 0;    ///< bins settled by the backward cost-to-go search
   int dubins_shots = 0;
 };
 

@@ -50,10 +50,15 @@ struct PlannerParams {
   double collision_margin = 0.15;     ///< [m] footprint inflation during the search
   double validation_margin = 0.02;    ///< [m] footprint inflation during validation
   double max_heading_error = 0.1;     ///< [rad] end segments vs start/goal yaw
-  /// When the search finds no path with `collision_margin`, retry once with a tight
-  /// configuration: margin `tight_margin`, primitives of `tight_step`, one more curvature level,
-  /// search curvature (1 - tight_kappa_margin) * kappa_max and no lead segments.
+  /// When the search finds no path with `collision_margin` (or runs out of its share of the
+  /// budget), retry once with a tight configuration: margin `tight_margin`, primitives of
+  /// `tight_step`, one more curvature level, search curvature (1 - tight_kappa_margin) *
+  /// kappa_max and no lead segments.
   bool tight_retry = true;
+  /// With the tight retry on, the normal search may use this fraction of the time budget; the
+  /// retry gets whatever is left (a passage blocked only by the margin would otherwise let the
+  /// normal search flood the map until the whole budget is gone).
+  double normal_share = 0.5;
   double tight_kappa_margin = 0.01;
   double tight_margin = 0.1;   ///< [m]
   double tight_step = 1.0;     ///< [m]

@@ -466,12 +466,14 @@ struct HybridAStar::Impl {
           res.status = SearchStatus::kNoPath;
           res.reason = "the goal pose can only be reached from an enclosed area (" +
                        std::to_string(visited) + " states) that does not contain the start";
+          res.enclosure_proof = true;
           break;
         }
         if (enclosed(start, goal, false, budget, &visited)) {
           res.status = SearchStatus::kNoPath;
           res.reason = "from the start pose only an enclosed area (" + std::to_string(visited) +
                        " states) can be reached, without the goal";
+          res.enclosure_proof = true;
           break;
         }
       }

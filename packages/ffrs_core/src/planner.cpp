@@ -83,6 +83,8 @@ bool validate(const PlannerParams& p, std::string* error) {
     return fail("tight_margin must be in [validation_margin, collision_margin] m");
   if (!(p.tight_kappa_margin >= 0 && p.tight_kappa_margin <= p.kappa_margin))
     return fail("tight_kappa_margin must be in [0, kappa_margin]");
+  if (!(p.final_margin >= p.validation_margin && p.final_margin <= p.tight_margin))
+    return fail("final_margin must be in [validation_margin, tight_margin] m");
   if (!(p.normal_share > 0 && p.normal_share <= 1)) return fail("normal_share must be in (0, 1]");
   if (!(p.tight_step > 0 && p.tight_step <= 20)) return fail("tight_step must be in (0, 20] m");
   if (!(p.max_heading_error > 0 && p.max_heading_error <= kPi)) return fail("max_heading_error must be in (0, pi] rad");
@@ -125,8 +127,6 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
   search_ = std::make_unique<HybridAStar>(map_, search_checker_, params_.search, ksearch,
                                           check_step, heuristic);
   if (params_.tight_retry) {
-    tight_checker_ = std::make_shared<CollisionChecker>(map_, params_.robot.footprint,
-                                                        params_.tight_margin);
     SearchParams tp = params_.search;
     tp.step = params_.tight_step;
     tp.curvature_steps = params_.search.curvature_steps + 1;
@@ -134,15 +134,25 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
     // A second, larger enclosure check once the retry has not succeeded quickly: its verdict is
     // final, and it costs only the retries that need many expansions.
     if (tp.enclosure_recheck_after == 0) tp.enclosure_recheck_after = 5000;
-    // Its backward reachability runs on the search bins, whose representatives can miss a
-    // narrow connection; the retry is the last word, so it relies on the finer enclosure check.
-    tp.backward_after = 0;
     const double ktight = (1.0 - params_.tight_kappa_margin) * kmax;
-    tight_search_ = std::make_unique<HybridAStar>(map_, tight_checker_, tp, ktight,
-                                                  check_step_for(params_.tight_margin), heuristic);
-    // The retry's verdict "goal enclosed" must hold for every path validation would accept:
-    // exact footprint (validation margin), the robot's own maximum curvature.
-    tight_search_->set_enclosure_model(validation_checker_, kmax, 0.05);
+    auto make = [&](double margin, const SearchParams& sp,
+                    std::shared_ptr<const CollisionChecker>* checker) {
+      *checker = std::make_shared<CollisionChecker>(map_, params_.robot.footprint, margin);
+      auto s = std::make_unique<HybridAStar>(map_, *checker, sp, ktight, check_step_for(margin),
+                                             heuristic);
+      // A retry's verdict "goal enclosed" must hold for every path validation would accept:
+      // exact footprint (validation margin), the robot's own maximum curvature.
+      s->set_enclosure_model(validation_checker_, kmax, 0.05);
+      return s;
+    };
+    // The backward reachability runs on the search bins, whose representatives can miss a
+    // narrow connection: the last search relies on the exact enclosure check alone.
+    if (!params_.final_retry) tp.backward_after = 0;
+    tight_search_ = make(params_.tight_margin, tp, &tight_checker_);
+    if (params_.final_retry) {
+      tp.backward_after = 0;
+      final_search_ = make(params_.final_margin, tp, &final_checker_);
+    }
   }
   SmootherParams sp = params_.smoother;
   sp.kappa_max = (1.0 - params_.smoother_kappa_margin) * kmax;
@@ -186,13 +196,15 @@ Path to_path(const std::vector<Point2>& pts, const Pose2D& start, const Pose2D& 
 }
 }  // namespace
 
-SearchResult Planner::run_search(bool tight, const Pose2D& start, const Pose2D& goal,
+SearchResult Planner::run_search(int stage, const Pose2D& start, const Pose2D& goal,
                                  std::chrono::steady_clock::time_point deadline,
                                  const CancelFn& cancel, std::vector<ArcSegment>* segs) {
-  const CollisionChecker& checker = tight ? *tight_checker_ : *search_checker_;
+  const CollisionChecker& checker =
+      stage == 0 ? *search_checker_ : stage == 1 ? *tight_checker_ : *final_checker_;
+  HybridAStar& search = stage == 0 ? *search_ : stage == 1 ? *tight_search_ : *final_search_;
   // Straight lead-in and lead-out where they fit: the first and last segments then point
   // exactly along the start and goal headings.
-  const double lead = tight ? 0.0 : params_.lead_length;
+  const double lead = stage == 0 ? params_.lead_length : 0.0;
   Pose2D s1 = start, g1 = goal;
   bool lead_in = false, lead_out = false;
   if (lead > 0) {
@@ -207,7 +219,7 @@ SearchResult Planner::run_search(bool tight, const Pose2D& start, const Pose2D& 
       lead_out = true;
     }
   }
-  SearchResult sr = (tight ? tight_search_ : search_)->search(s1, g1, deadline, cancel);
+  SearchResult sr = search.search(s1, g1, deadline, cancel);
   segs->clear();
   if (sr.status != SearchStatus::kOk) return sr;
   if (lead_in) segs->push_back({0.0, lead});
@@ -253,20 +265,31 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
                    time_budget > 0 && std::isfinite(time_budget) ? std::min(time_budget, 3600.0)
                                                                  : params_.search.time_budget));
   std::vector<ArcSegment> segs;
-  const auto normal_deadline =
-      tight_search_ ? t0 + std::chrono::duration_cast<clock::duration>(
-                               (deadline - t0) * params_.normal_share)
-                    : deadline;
-  SearchResult sr = run_search(false, start, goal, normal_deadline, cancel, &segs);
-  const bool retry = sr.status == SearchStatus::kNoPath || sr.status == SearchStatus::kTimeout ||
-                     sr.status == SearchStatus::kExpansionLimit;
-  if (retry && tight_search_ && clock::now() < deadline) {
-    std::vector<ArcSegment> tight_segs;
-    SearchResult tr = run_search(true, start, goal, deadline, cancel, &tight_segs);
+  const int stages = !tight_search_ ? 1 : final_search_ ? 3 : 2;
+  // Search k but the last may run for share * (1 - share)^k of the budget (share = normal_share:
+  // 50 %, 25 % by default); the last gets whatever is left.
+  const auto budget = deadline - t0;
+  auto stage_deadline = [&](int stage) {
+    if (stage == stages - 1) return deadline;
+    const double f = params_.normal_share * std::pow(1.0 - params_.normal_share, stage);
+    return std::min(deadline,
+                    clock::now() + std::chrono::duration_cast<clock::duration>(budget * f));
+  };
+  SearchResult sr = run_search(0, start, goal, stage_deadline(0), cancel, &segs);
+  static const char* const kStageName[3] = {"", "tight retry", "final retry"};
+  for (int stage = 1; stage < stages; ++stage) {
+    const bool retry = sr.status == SearchStatus::kNoPath ||
+                       sr.status == SearchStatus::kTimeout ||
+                       sr.status == SearchStatus::kExpansionLimit;
+    // An enclosure proof of a retry holds for the exact footprint: no later retry can do better.
+    if (!retry || (stage == 2 && sr.enclosure_proof) || clock::now() >= deadline) break;
+    std::vector<ArcSegment> retry_segs;
+    SearchResult tr = run_search(stage, start, goal, stage_deadline(stage), cancel, &retry_segs);
     tr.expansions += sr.expansions;
-    if (tr.status != SearchStatus::kOk) tr.reason = sr.reason + "; tight retry: " + tr.reason;
+    if (tr.status != SearchStatus::kOk)
+      tr.reason = sr.reason + "; " + kStageName[stage] + ": " + tr.reason;
     sr = std::move(tr);
-    segs = std::move(tight_segs);
+    segs = std::move(retry_segs);
   }
   r.expansions = sr.expansions;
   r.search_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();

@@ -52,6 +52,8 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"max_heading_error", number(&p.max_heading_error)},
              {"tight_retry", boolean(&p.tight_retry)},
              {"normal_share", number(&p.normal_share)},
+             {"final_retry", boolean(&p.final_retry)},
+             {"final_margin", number(&p.final_margin)},
              {"tight_margin", number(&p.tight_margin)},
              {"tight_step", number(&p.tight_step)},
              {"tight_kappa_margin", number(&p.tight_kappa_margin)},

@@ -74,7 +74,8 @@ struct SearchResult {
   double length = 0.0;               ///< [m]
   std::size_t expansions = 0;
   std::size_t heuristic_cells = 0;  ///< cells settled by the 2-D heuristic
-  std::size_t backward_bins = 0;    ///< bins settled by the backward cost-to-go search
+  std::size_t backward_bins = 0;    ///< bins settled by the backward reachability search
+  bool enclosure_proof = false;     ///< kNoPath proved by the enclosure check (its model)
   int dubins_shots = 0;
 };
 

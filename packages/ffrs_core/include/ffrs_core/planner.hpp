@@ -55,9 +55,16 @@ struct PlannerParams {
   /// `tight_step`, one more curvature level, search curvature (1 - tight_kappa_margin) *
   /// kappa_max and no lead segments.
   bool tight_retry = true;
-  /// With the tight retry on, the normal search may use this fraction of the time budget; the
-  /// retry gets whatever is left (a passage blocked only by the margin would otherwise let the
-  /// normal search flood the map until the whole budget is gone).
+  /// When the tight retry fails too, a last retry with margin `final_margin` (close to the
+  /// validation margin; same primitives as the tight retry): for goals and passages that leave
+  /// the robot only centimetres. Skipped when the tight retry's enclosure check (exact footprint)
+  /// already proved the goal or start enclosed.
+  bool final_retry = true;
+  double final_margin = 0.03;  ///< [m]
+  /// Time shares of the searches: the normal search may run for `normal_share` of the budget,
+  /// the tight retry for normal_share * (1 - normal_share), the last one gets whatever is left
+  /// (a passage blocked only by the margin would otherwise let the normal search flood the map
+  /// until the whole budget is gone).
   double normal_share = 0.5;
   double tight_kappa_margin = 0.01;
   double tight_margin = 0.1;   ///< [m]
@@ -109,7 +116,8 @@ class Planner {
  private:
   PlanResult plan_impl(const Pose2D& start, const Pose2D& goal, const CancelFn& cancel,
                        double time_budget);
-  SearchResult run_search(bool tight, const Pose2D& start, const Pose2D& goal,
+  /// stage 0: normal search, 1: tight retry, 2: final retry.
+  SearchResult run_search(int stage, const Pose2D& start, const Pose2D& goal,
                           std::chrono::steady_clock::time_point deadline,
                           const CancelFn& cancel, std::vector<ArcSegment>* segments);
 
@@ -121,6 +129,8 @@ class Planner {
   std::unique_ptr<HybridAStar> search_;
   std::shared_ptr<const CollisionChecker> tight_checker_;
   std::unique_ptr<HybridAStar> tight_search_;
+  std::shared_ptr<const CollisionChecker> final_checker_;
+  std::unique_ptr<HybridAStar> final_search_;
   std::unique_ptr<Smoother> smoother_;
 };
 

@@ -111,11 +111,12 @@ TEST(Planner, OriginalModeWithoutFallbackMayReturnInvalidButProposedNever) {
   }
 }
 
-// A wall across a 0.1 m grid with one 2.2 m gap: the 2.0 m wide robot passes with a 0.08 m
-// margin, not with the normal search's 0.15 m.
-GridMap gap_wall(int left_cells) {
+// A wall across a 0.1 m grid with one gap of `gap` cells around y = 20 m: a 2.2 m gap lets the
+// 2.0 m wide robot pass with a 0.08 m margin, not with the normal search's 0.15 m.
+GridMap gap_wall(int left_cells, int gap = 22) {
   const int w = left_cells + 200, h = 400, wx = left_cells;
-  return test::make_grid(w, h, 0.1, {{wx, wx + 9, 0, 188}, {wx, wx + 9, 211, h - 1}});
+  const int lo = 200 - gap / 2, hi = lo + gap;  // free rows lo .. hi - 1
+  return test::make_grid(w, h, 0.1, {{wx, wx + 9, 0, lo - 1}, {wx, wx + 9, hi, h - 1}});
 }
 
 TEST(Planner, MarginBlockedPassageIsSolvedByTheTightRetry) {
@@ -132,6 +133,22 @@ TEST(Planner, MarginBlockedPassageIsSolvedByTheTightRetry) {
   p.tight_retry = false;
   const PlanResult no = Planner(ctx, p).plan(s, g);
   EXPECT_EQ(no.status, PlanStatus::kNoPath) << no.reason;
+}
+
+TEST(Planner, CentimetreGapIsSolvedByTheFinalRetry) {
+  // 2.1 m: 5 cm on each side of the robot, below the tight retry's 0.10 m margin.
+  auto ctx = test::make_context(gap_wall(240, 21));
+  PlannerParams p;
+  const Pose2D s{8, 20.0, 0}, g{40, 20.0, 0};
+  const PlanResult ok = Planner(ctx, p).plan(s, g);
+  ASSERT_EQ(ok.status, PlanStatus::kOk) << ok.reason;
+  const PathEvaluation e = evaluate_path(ctx->grid, p.robot.footprint, 0.2, ok.path, s, g);
+  EXPECT_FALSE(e.erroneous);
+  EXPECT_FALSE(e.collision);
+  p.final_retry = false;
+  const PlanResult no = Planner(ctx, p).plan(s, g);
+  EXPECT_NE(no.status, PlanStatus::kOk);
+  EXPECT_NE(no.reason.find("tight retry"), std::string::npos) << no.reason;
 }
 
 TEST(Planner, NormalSearchOutOfItsShareLeavesTimeForTheTightRetry) {

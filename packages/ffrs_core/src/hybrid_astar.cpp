@@ -241,12 +241,36 @@ struct HybridAStar::Impl {
       for (const ArcSegment& sg : segs) {
         if (sg.length <= 0) continue;
         const int n = std::max(1, static_cast<int>(std::ceil(sg.length / ds)));
-        for (int k = 1; k <= n; ++k) {
-          const Pose2D r = propagate(q, sg.kappa, sg.length * k / n);
-          if (!checker->pose_free(r)) return false;
-        }
+        if (!arc_free(*checker, q, std::cos(q.yaw), std::sin(q.yaw), sg.kappa, sg.length, n))
+          return false;
         q = propagate(q, sg.kappa, sg.length);
       }
+    }
+    return true;
+  }
+
+  // True when the footprint is free at the n equally spaced poses after p (the end included)
+  // along the arc of curvature kappa [1/m] and signed length [m] (negative: driven backwards).
+  // The heading advances by a fixed rotation per step: no trigonometry per pose.
+  static bool arc_free(const CollisionChecker& chk, const Pose2D& p, double c0, double s0,
+                       double kappa, double length, int n) {
+    const double ds = length / n;
+    const bool straight = std::abs(kappa * length) < 1e-9;
+    const double cd = std::cos(kappa * ds), sd = std::sin(kappa * ds);
+    double c = c0, s = s0;
+    for (int k = 1; k <= n; ++k) {
+      double x, y;
+      if (straight) {
+        x = p.x + c0 * ds * k;
+        y = p.y + s0 * ds * k;
+      } else {
+        const double nc = c * cd - s * sd;
+        s = s * cd + c * sd;
+        c = nc;
+        x = p.x + (s - s0) / kappa;
+        y = p.y - (c - c0) / kappa;
+      }
+      if (!chk.pose_free_cs(x, y, c, s)) return false;
     }
     return true;
   }
@@ -367,6 +391,7 @@ struct HybridAStar::Impl {
         return false;
       }
       const Pose2D q = back_queue[head++];
+      const double qc = std::cos(q.yaw), qs = std::sin(q.yaw);
       for (const ArcSegment& pr : check_prims) {
         // Driving the primitive backwards: a predecessor state that reaches q going forward.
         const Pose2D r = propagate(q, pr.kappa, dir * pr.length);
@@ -374,14 +399,11 @@ struct HybridAStar::Impl {
         if (!enc_checker->map().grid.contains(r.x, r.y)) continue;
         const std::uint64_t b = check_bin_of(r.x, r.y, r.yaw);
         if (back_bins.find(b) >= 0) continue;
-        bool free = true;
         // Poses at most 0.35 m apart: sparser than the model's own step, so the set can only
         // grow (a verdict "enclosed" stays sound) and a thin wall still stops the footprint.
         const int n =
             std::max(1, static_cast<int>(std::ceil(pr.length / std::max(enc_step, 0.35))));
-        for (int k = 1; k <= n && free; ++k)
-          free = enc_checker->pose_free(propagate(q, pr.kappa, dir * pr.length * k / n));
-        if (!free) continue;
+        if (!arc_free(*enc_checker, q, qc, qs, pr.kappa, dir * pr.length, n)) continue;
         if (b == start_bin) {
           *visited = back_bins.size();
           return false;

@@ -275,6 +275,43 @@ struct HybridAStar::Impl {
     return true;
   }
 
+  // Shortens a found chain: from each boundary pose P[i] of its segments, the farthest
+  // boundary P[j] (tried at j = m, then halving the distance back to i) whose Dubins path from
+  // P[i] is shorter than the chain between them and collision-free replaces that stretch.
+  // Exact poses are kept at both ends of every replacement, so start and goal stay exact; the
+  // curvature is the search's; at most `shortcut_checks` Dubins paths are collision-checked.
+  std::vector<ArcSegment> shortcut(const Pose2D& start, const std::vector<ArcSegment>& segs) {
+    const std::size_t m = segs.size();
+    if (m < 3) return segs;
+    std::vector<Pose2D> pose(m + 1);
+    std::vector<double> at(m + 1, 0.0);  // arc length at each boundary [m]
+    pose[0] = start;
+    for (std::size_t k = 0; k < m; ++k) {
+      pose[k + 1] = propagate(pose[k], segs[k].kappa, segs[k].length);
+      at[k + 1] = at[k] + segs[k].length;
+    }
+    std::vector<ArcSegment> out;
+    out.reserve(m);
+    int checks = 0;
+    std::size_t i = 0;
+    while (i < m) {
+      std::size_t next = i + 1;
+      for (std::size_t j = m; j >= i + 2 && checks < p.shortcut_checks; j = i + (j - i) / 2) {
+        const DubinsPath d = dubins_shortest(pose[i], pose[j], 2.0 * radius);
+        if (!d.valid || d.length() > at[j] - at[i] - 0.05) continue;
+        ++checks;
+        if (!chain_free(pose[i], d.segments())) continue;
+        for (const ArcSegment& sg : d.segments())
+          if (sg.length > 1e-9) out.push_back(sg);
+        next = j;
+        break;
+      }
+      if (next == i + 1) out.push_back(segs[i]);
+      i = next;
+    }
+    return out;
+  }
+
   double heuristic(double x, double y, double yaw, const Pose2D& goal) {
     const double hd = dubins_distance({x, y, yaw}, goal, radius);
     const double hg = h2d.cost(x, y);
@@ -549,7 +586,7 @@ struct HybridAStar::Impl {
             std::reverse(segs.begin(), segs.end());
             for (const ArcSegment& s : shots[k].segments())
               if (s.length > 1e-9) segs.push_back(s);
-            res.segments = std::move(segs);
+            res.segments = p.shortcut ? shortcut(start, segs) : std::move(segs);
             res.length = total_length(res.segments);
             res.status = SearchStatus::kOk;
             res.heuristic_cells = h2d.settled();

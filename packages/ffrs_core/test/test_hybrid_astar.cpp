@@ -122,6 +122,32 @@ TEST(HybridAStar, OpenBackwardReachabilityKeepsTheSearchGoing) {
   EXPECT_EQ(r.backward_bins, 2000u);
 }
 
+TEST(HybridAStar, ShortcutsShortenAGreedyPathAndKeepItExactAndFree) {
+  // A greedy search (weight 3) around a wall: the Dubins shortcuts between its segment
+  // boundaries shorten it, the shortened chain still ends exactly at the goal pose and every
+  // pose along it is free.
+  SearchParams sp;
+  sp.heuristic_weight = 3.0;
+  sp.max_heuristic_weight = 3.0;
+  SearchParams off = sp;
+  off.shortcut = false;
+  const GridMap g = test::make_grid(80, 60, 1.0, {{38, 41, 0, 40}, {15, 18, 20, 59}});
+  Fixture a(g, 0.19, sp), b(g, 0.19, off);
+  const Pose2D s{8, 50, -kPi / 2}, goal{70, 10, -kPi / 2};
+  const auto ra = a.search->search(s, goal, Clock::now() + std::chrono::seconds(5));
+  const auto rb = b.search->search(s, goal, Clock::now() + std::chrono::seconds(5));
+  ASSERT_EQ(ra.status, SearchStatus::kOk) << ra.reason;
+  ASSERT_EQ(rb.status, SearchStatus::kOk) << rb.reason;
+  EXPECT_LT(ra.length, rb.length - 0.5);
+  const Pose2D e = end_of(s, ra.segments);
+  EXPECT_NEAR(e.x, goal.x, 1e-6);
+  EXPECT_NEAR(e.y, goal.y, 1e-6);
+  EXPECT_NEAR(std::abs(normalize_angle(e.yaw - goal.yaw)), 0.0, 1e-6);
+  for (const auto& sg : ra.segments) EXPECT_LE(std::abs(sg.kappa), 0.19 + 1e-9);
+  const Path p = sample_segments(s, ra.segments, static_cast<int>(ra.length / 0.1));
+  for (const auto& q : p) ASSERT_TRUE(a.checker->pose_free(q));
+}
+
 TEST(SampleSegments, EqualSpacingAndExactEnds) {
   const std::vector<ArcSegment> segs{{0.0, 3.0}, {0.2, 4.0}, {-0.1, 2.5}};
   const Pose2D s{1, 2, 0.3};

@@ -28,6 +28,8 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"enclosure_budget", number(&s.enclosure_budget)},
              {"enclosure_recheck_after", number(&s.enclosure_recheck_after)},
              {"enclosure_recheck_budget", number(&s.enclosure_recheck_budget)},
+             {"shortcut", boolean(&s.shortcut)},
+             {"shortcut_checks", number(&s.shortcut_checks)},
              {"backward_after", number(&s.backward_after)},
              {"backward_budget", number(&s.backward_budget)}};
   SmootherParams& m = p.smoother;

@@ -57,6 +57,10 @@ struct SearchParams {
   /// it exhausts the goal's backward-reachable bins without the start's, the search ends at once
   /// with kNoPath instead of flooding the map.
   int backward_after = 3000;
+  /// Shorten the found path with collision-free Dubins shortcuts between its segment
+  /// boundaries (at most `shortcut_checks` collision-checked candidates).
+  bool shortcut = true;
+  int shortcut_checks = 200;
   int backward_budget = 10000;    ///< bins the backward reachability search may settle
 };
 

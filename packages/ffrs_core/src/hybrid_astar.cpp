@@ -279,7 +279,8 @@ struct HybridAStar::Impl {
   // boundary P[j] (tried at j = m, then halving the distance back to i) whose Dubins path from
   // P[i] is shorter than the chain between them and collision-free replaces that stretch.
   // Exact poses are kept at both ends of every replacement, so start and goal stay exact; the
-  // curvature is the search's; at most `shortcut_checks` Dubins paths are collision-checked.
+  // Dubins radius is twice the search's (gentle arcs: the curvature variation stays low); at
+  // most `shortcut_checks` Dubins paths are collision-checked.
   std::vector<ArcSegment> shortcut(const Pose2D& start, const std::vector<ArcSegment>& segs) {
     const std::size_t m = segs.size();
     if (m < 3) return segs;

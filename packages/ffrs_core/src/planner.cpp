@@ -288,6 +288,7 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
     std::vector<ArcSegment> retry_segs;
     SearchResult tr = run_search(stage, start, goal, stage_deadline(stage), cancel, &retry_segs);
     tr.expansions += sr.expansions;
+    tr.stage = stage;
     if (tr.status != SearchStatus::kOk)
       tr.reason = sr.reason + "; " + kStageName[stage] + ": " + tr.reason;
     sr = std::move(tr);
@@ -316,13 +317,18 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
 
   // The search certified the exact curve with an inflated footprint; a polyline sampled from it
   // turns the footprint to each chord's heading, which moves its corners by about
-  // r * spacing / (2 R). When that breaks a tight passage, sample finer (up to 4x).
+  // r * spacing / (2 R). When that breaks a tight passage, sample finer (up to 4x; up to 16x
+  // for a path of the final retry, whose 0.03 m margin leaves 1 cm above the validation's,
+  // while the output stays below kMaxPoints points).
   const auto t1 = clock::now();
   const double total = total_length(segs);
   std::string first_failure;
-  for (int level = 0; level < 3; ++level) {
+  constexpr int kMaxPoints = 20000;
+  const int levels = sr.stage == 2 ? 5 : 3;
+  for (int level = 0; level < levels; ++level) {
     const double spacing = params_.path_spacing / (1 << level);
     const int n = std::max(2, static_cast<int>(std::ceil(total / spacing - 1e-9)));
+    if (level > 0 && n > kMaxPoints) break;
     Path raw = sample_segments(start, segs, n);
     raw.front() = start;
     raw.back() = goal;

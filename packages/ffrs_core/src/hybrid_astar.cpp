@@ -414,6 +414,7 @@ struct HybridAStar::Impl {
   // driving forward) or forwards. True when that set is exhausted within the budget without
   // meeting `other`'s bin, i.e. `from` is enclosed.
   bool enclosed(const Pose2D& from, const Pose2D& other, bool backwards, std::size_t budget,
+                std::chrono::steady_clock::time_point deadline, const CancelFn& cancel,
                 std::size_t* visited) {
     const double dir = backwards ? -1.0 : 1.0;
     const Pose2D goal = from, start = other;
@@ -425,6 +426,12 @@ struct HybridAStar::Impl {
     std::size_t head = 0;
     while (head < back_queue.size()) {
       if (back_bins.size() > budget) {
+        *visited = back_bins.size();
+        return false;
+      }
+      // Out of time or cancelled: no verdict (the search loop reports why).
+      if ((head & 255) == 255 &&
+          (std::chrono::steady_clock::now() > deadline || (cancel && cancel()))) {
         *visited = back_bins.size();
         return false;
       }
@@ -522,14 +529,14 @@ struct HybridAStar::Impl {
         std::size_t visited = 0;
         const std::size_t budget = static_cast<std::size_t>(
             first_check ? p.enclosure_budget : p.enclosure_recheck_budget);
-        if (enclosed(goal, start, true, budget, &visited)) {
+        if (enclosed(goal, start, true, budget, deadline, cancel, &visited)) {
           res.status = SearchStatus::kNoPath;
           res.reason = "the goal pose can only be reached from an enclosed area (" +
                        std::to_string(visited) + " states) that does not contain the start";
           res.enclosure_proof = true;
           break;
         }
-        if (enclosed(start, goal, false, budget, &visited)) {
+        if (enclosed(start, goal, false, budget, deadline, cancel, &visited)) {
           res.status = SearchStatus::kNoPath;
           res.reason = "from the start pose only an enclosed area (" + std::to_string(visited) +
                        " states) can be reached, without the goal";
@@ -554,9 +561,9 @@ struct HybridAStar::Impl {
         if (!std::isfinite(heuristic(cur.x, cur.y, cur.yaw, goal))) {
           if (open.empty()) {
             res.status = SearchStatus::kNoPath;
-            res.reason = "the goal pose can only be reached from " +
+            res.reason = "at the search margin the goal pose can only be reached from about " +
                          std::to_string(res.backward_bins) +
-                         " states at the search margin, none of which the search reached";
+                         " states (binned backward search), none of which the search reached";
             break;
           }
           continue;  // this state cannot reach the goal either
@@ -623,9 +630,10 @@ struct HybridAStar::Impl {
       }
     }
     if (res.status == SearchStatus::kNoPath && res.reason.empty() && reach_closed)
-      res.reason = "the goal pose can only be reached from " + std::to_string(res.backward_bins) +
-                   " states at the search margin; the search explored all of them it could reach (" +
-                   std::to_string(res.expansions) + " expansions) without a connection";
+      res.reason = "at the search margin the goal pose can only be reached from about " +
+                   std::to_string(res.backward_bins) +
+                   " states (binned backward search); the search explored all of them it could "
+                   "reach (" + std::to_string(res.expansions) + " expansions) without a connection";
     if (res.status == SearchStatus::kNoPath && res.reason.empty())
       res.reason = "every reachable state was explored (" + std::to_string(res.expansions) +
                    " expansions) without a collision-free connection to the goal";

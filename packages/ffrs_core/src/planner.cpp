@@ -126,8 +126,12 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
   // One 2-D heuristic for both searches (they never run at once): its per-cell buffers are the
   // planner's largest allocation.
   auto heuristic = std::make_shared<ObstacleHeuristic>(map_, clearance);
-  search_ = std::make_unique<HybridAStar>(map_, search_checker_, params_.search, ksearch,
-                                          check_step, heuristic);
+  // The backward reachability's pruning is approximate (one representative pose per bin): the
+  // last search of a request runs without it, so it is off here when no retry follows.
+  SearchParams normal = params_.search;
+  if (!params_.tight_retry) normal.backward_after = 0;
+  search_ = std::make_unique<HybridAStar>(map_, search_checker_, normal, ksearch, check_step,
+                                          heuristic);
   if (params_.tight_retry) {
     SearchParams tp = params_.search;
     tp.step = params_.tight_step;
@@ -153,6 +157,9 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
     tight_search_ = make(params_.tight_margin, tp, &tight_checker_);
     if (params_.final_retry) {
       tp.backward_after = 0;
+      // The tight retry's first enclosure check (same model, same budget) already failed to
+      // prove anything: only the larger recheck can add a verdict.
+      tp.enclosure_check_after = 0;
       final_search_ = make(params_.final_margin, tp, &final_checker_);
     }
   }

@@ -123,6 +123,7 @@ TEST(Planner, MarginBlockedPassageIsSolvedByTheTightRetry) {
   auto ctx = test::make_context(gap_wall(240));
   PlannerParams p;
   p.tight_margin = 0.08;
+  p.final_retry = false;  // the tight retry alone must find it
   const Pose2D s{8, 20.0, 0}, g{40, 20.0, 0};
   const PlanResult ok = Planner(ctx, p).plan(s, g);
   ASSERT_EQ(ok.status, PlanStatus::kOk) << ok.reason;
@@ -151,17 +152,18 @@ TEST(Planner, CentimetreGapIsSolvedByTheFinalRetry) {
   EXPECT_NE(no.reason.find("tight retry"), std::string::npos) << no.reason;
 }
 
-TEST(Planner, NormalSearchOutOfItsShareLeavesTimeForTheTightRetry) {
-  // 60 m x 40 m before the wall: flooding it at the normal margin takes longer than the budget.
-  // With the whole budget for the normal search the request times out; with half of it, the
-  // tight retry gets the other half and drives through the gap.
-  auto ctx = test::make_context(gap_wall(600));
+TEST(Planner, NormalSearchOutOfItsShareLeavesTimeForTheRetries) {
+  // 120 m x 40 m before the wall: flooding it at the normal margin (about 350,000 states) takes
+  // several times the 0.3 s budget. With the whole budget for the normal search the request
+  // times out; with half of it, the retries get the other half (a quarter each) and drive
+  // through the gap.
+  auto ctx = test::make_context(gap_wall(1200));
   PlannerParams p;
   p.tight_margin = 0.08;
-  p.search.time_budget = 0.4;
+  p.search.time_budget = 0.3;
   p.search.backward_after = 0;
   p.search.escalate_every = 0;
-  const Pose2D s{30, 20.0, 0}, g{75, 20.0, 0};
+  const Pose2D s{60, 20.0, 0}, g{135, 20.0, 0};
   p.normal_share = 1.0;
   const PlanResult all = Planner(ctx, p).plan(s, g);
   EXPECT_EQ(all.status, PlanStatus::kTimeout) << all.reason;

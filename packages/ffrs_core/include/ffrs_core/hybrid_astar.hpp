@@ -50,12 +50,12 @@ struct SearchParams {
   /// found before the budget runs out, at a cost only hard queries pay.
   int enclosure_recheck_after = 0;
   int enclosure_recheck_budget = 20000;
-  /// Expansions after which a goal-rooted Dijkstra search over the reversed primitives (same
-  /// bins, same footprint) supplies a third heuristic term, the cost-to-go of the bins it
-  /// settles and its frontier cost for the others (0 = never). It steers hard queries out of
-  /// dead ends near the goal (a wrong heading there costs a loop that Dubins ignores), and when
-  /// it exhausts the goal's backward-reachable bins without the start's, the search ends at once
-  /// with kNoPath instead of flooding the map.
+  /// Expansions after which a goal-rooted search over the reversed primitives (same bins, same
+  /// footprint) collects the bins from which the goal can be reached (0 = never). When it
+  /// exhausts them within `backward_budget`, states outside them are dropped and the search ends
+  /// with kNoPath once none is left, instead of flooding the map (a gap blocked only by the
+  /// search margin). Bins keep one representative pose each, so the set is an approximation:
+  /// the planner turns it off in its last search.
   int backward_after = 3000;
   /// Shorten the found path with collision-free Dubins shortcuts between its segment
   /// boundaries (at most `shortcut_checks` collision-checked candidates).

@@ -202,26 +202,14 @@ struct HybridAStar::Impl {
            static_cast<std::uint64_t>(bx);
   }
 
-  // Checks a primitive from pose (x0, y0, yaw0); true when every sample is free (the start pose
-  // itself is not checked).
-  bool primitive_free(double x0, double y0, double yaw0, const Primitive& pr) const {
-    const double c = std::cos(yaw0), s = std::sin(yaw0);
-    for (const auto& smp : pr.samples) {
-      const double x = x0 + c * smp.dx - s * smp.dy;
-      const double y = y0 + s * smp.dx + c * smp.dy;
-      const double yc = c * smp.cos_dyaw - s * smp.sin_dyaw;
-      const double ys = s * smp.cos_dyaw + c * smp.sin_dyaw;
-      if (!checker->pose_free_cs(x, y, yc, ys)) return false;
-    }
-    return true;
-  }
-
-  // As primitive_free, on every `sparse_stride`-th sample and the end pose only: it can only
-  // accept more, which keeps a reachability set built with it a superset of the exact one.
-  bool primitive_free_sparse(double x0, double y0, double yaw0, const Primitive& pr) const {
+  // Checks a primitive from pose (x0, y0, yaw0); true when every `stride`-th sample and the end
+  // pose are free (the start pose itself is not checked). A stride > 1 can only accept more,
+  // which keeps a reachability set built with it a superset of the exact one.
+  bool primitive_free(double x0, double y0, double yaw0, const Primitive& pr,
+                      std::size_t stride = 1) const {
     const double c = std::cos(yaw0), s = std::sin(yaw0);
     const std::size_t n = pr.samples.size();
-    for (std::size_t k = sparse_stride - 1; k < n + sparse_stride - 1; k += sparse_stride) {
+    for (std::size_t k = stride - 1; k < n + stride - 1; k += stride) {
       const auto& smp = pr.samples[std::min(k, n - 1)];
       const double x = x0 + c * smp.dx - s * smp.dy;
       const double y = y0 + s * smp.dx + c * smp.dy;
@@ -318,11 +306,15 @@ struct HybridAStar::Impl {
     const double hg = h2d.cost(x, y);
     // Once the goal's backward-reachable set is known to be closed, states outside it are
     // dead ends (+inf).
-    if (reach_closed) {
-      const std::int32_t i = cost_bins.find(bin_of(x, y, yaw));
-      if (i < 0 || !cost_nodes[i].settled) return std::numeric_limits<double>::infinity();
-    }
+    if (!in_reach(x, y, yaw)) return std::numeric_limits<double>::infinity();
     return std::max(hd, hg);
+  }
+
+  // False only when the backward-reachable set is closed and the state's bin is not in it.
+  bool in_reach(double x, double y, double yaw) const {
+    if (!reach_closed) return true;
+    const std::int32_t i = cost_bins.find(bin_of(x, y, yaw));
+    return i >= 0 && cost_nodes[i].settled;
   }
 
   // Backward reachability of the goal over the search's own bins and footprint (Dijkstra order,
@@ -330,7 +322,7 @@ struct HybridAStar::Impl {
   // settled state q is the pose from which primitive pr ends at q; r counts when r and the
   // primitive are free (sparse check: a superset). Settles at most `backward_budget` bins; when
   // the set is exhausted first, reach_closed is set and every bin outside it is a dead end.
-  void build_cost_to_go(const Pose2D& goal, std::chrono::steady_clock::time_point deadline,
+  void build_backward_reach(const Pose2D& goal, std::chrono::steady_clock::time_point deadline,
                         std::size_t* settled) {
     cost_nodes.clear();
     cost_open.clear();
@@ -389,7 +381,8 @@ struct HybridAStar::Impl {
         const double g = q.g + pr.cost;
         const std::int32_t existing = cost_bins.find(b);
         if (existing >= 0 && (cost_nodes[existing].settled || cost_nodes[existing].g <= g)) continue;
-        if (!checker->pose_free_cs(rx, ry, c, sn) || !primitive_free_sparse(rx, ry, ryaw, pr))
+        if (!checker->pose_free_cs(rx, ry, c, sn) ||
+            !primitive_free(rx, ry, ryaw, pr, sparse_stride))
           continue;
         std::int32_t idx = existing;
         if (idx < 0) {
@@ -545,28 +538,28 @@ struct HybridAStar::Impl {
         }
       }
 
-      if (p.backward_after > 0 && res.expansions == static_cast<std::size_t>(p.backward_after) &&
-          (build_cost_to_go(goal, deadline, &res.backward_bins), reach_closed)) {
-        // Re-rank the open list; states that cannot reach the goal leave it.
-        std::size_t kept = 0;
-        for (const OpenItem& o : open) {
-          const Node& n = nodes[o.node];
-          if (n.closed || bins.find(n.bin) != o.node) continue;
-          const double h = heuristic(n.x, n.y, n.yaw, goal);
-          if (!std::isfinite(h)) continue;
-          open[kept++] = {n.g + weight * h, h, o.node};
-        }
-        open.resize(kept);
-        std::make_heap(open.begin(), open.end());
-        if (!std::isfinite(heuristic(cur.x, cur.y, cur.yaw, goal))) {
-          if (open.empty()) {
-            res.status = SearchStatus::kNoPath;
-            res.reason = "at the search margin the goal pose can only be reached from about " +
-                         std::to_string(res.backward_bins) +
-                         " states (binned backward search), none of which the search reached";
-            break;
+      if (p.backward_after > 0 && res.expansions == static_cast<std::size_t>(p.backward_after)) {
+        build_backward_reach(goal, deadline, &res.backward_bins);
+        if (reach_closed) {
+          // States that cannot reach the goal leave the open list (the others keep their f).
+          std::size_t kept = 0;
+          for (const OpenItem& o : open) {
+            const Node& n = nodes[o.node];
+            if (!n.closed && bins.find(n.bin) == o.node && in_reach(n.x, n.y, n.yaw))
+              open[kept++] = o;
           }
-          continue;  // this state cannot reach the goal either
+          open.resize(kept);
+          std::make_heap(open.begin(), open.end());
+          if (!in_reach(cur.x, cur.y, cur.yaw)) {
+            if (open.empty()) {
+              res.status = SearchStatus::kNoPath;
+              res.reason = "at the search margin the goal pose can only be reached from about " +
+                           std::to_string(res.backward_bins) +
+                           " states (binned backward search), none of which the search reached";
+              break;
+            }
+            continue;  // this state cannot reach the goal either
+          }
         }
       }
 

@@ -119,6 +119,14 @@ GridMap gap_wall(int left_cells, int gap = 22) {
   return test::make_grid(w, h, 0.1, {{wx, wx + 9, 0, lo - 1}, {wx, wx + 9, hi, h - 1}});
 }
 
+void expect_valid_path(const MapContext& ctx, const PlannerParams& p, const PlanResult& r,
+                       const Pose2D& s, const Pose2D& g) {
+  const PathEvaluation e = evaluate_path(ctx.grid, p.robot.footprint, 0.2, r.path, s, g);
+  EXPECT_FALSE(e.erroneous);
+  EXPECT_FALSE(e.collision);
+  EXPECT_FALSE(e.reverse);
+}
+
 TEST(Planner, MarginBlockedPassageIsSolvedByTheTightRetry) {
   auto ctx = test::make_context(gap_wall(240));
   PlannerParams p;
@@ -127,10 +135,7 @@ TEST(Planner, MarginBlockedPassageIsSolvedByTheTightRetry) {
   const Pose2D s{8, 20.0, 0}, g{40, 20.0, 0};
   const PlanResult ok = Planner(ctx, p).plan(s, g);
   ASSERT_EQ(ok.status, PlanStatus::kOk) << ok.reason;
-  const PathEvaluation e = evaluate_path(ctx->grid, p.robot.footprint, 0.2, ok.path, s, g);
-  EXPECT_FALSE(e.erroneous);
-  EXPECT_FALSE(e.collision);
-  EXPECT_FALSE(e.reverse);
+  expect_valid_path(*ctx, p, ok, s, g);
   p.tight_retry = false;
   const PlanResult no = Planner(ctx, p).plan(s, g);
   EXPECT_EQ(no.status, PlanStatus::kNoPath) << no.reason;
@@ -143,9 +148,7 @@ TEST(Planner, CentimetreGapIsSolvedByTheFinalRetry) {
   const Pose2D s{8, 20.0, 0}, g{40, 20.0, 0};
   const PlanResult ok = Planner(ctx, p).plan(s, g);
   ASSERT_EQ(ok.status, PlanStatus::kOk) << ok.reason;
-  const PathEvaluation e = evaluate_path(ctx->grid, p.robot.footprint, 0.2, ok.path, s, g);
-  EXPECT_FALSE(e.erroneous);
-  EXPECT_FALSE(e.collision);
+  expect_valid_path(*ctx, p, ok, s, g);
   p.final_retry = false;
   const PlanResult no = Planner(ctx, p).plan(s, g);
   EXPECT_NE(no.status, PlanStatus::kOk);

@@ -123,7 +123,7 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
   // A rear-axle point with true clearance 0.5 w lies in a cell whose centre is at most
   // 0.71 res away; the distance field counts centre to centre: 0.5 w - 0.21 res is conservative.
   const double clearance = std::max(0.0, 0.5 * f.width - 0.21 * map_->grid.resolution());
-  // One 2-D heuristic for both searches (they never run at once): its per-cell buffers are the
+  // One 2-D heuristic for all searches (they never run at once): its per-cell buffers are the
   // planner's largest allocation.
   auto heuristic = std::make_shared<ObstacleHeuristic>(map_, clearance);
   // The backward reachability's pruning is approximate (one representative pose per bin): the

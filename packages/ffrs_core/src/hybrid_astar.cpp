@@ -118,14 +118,14 @@ struct HybridAStar::Impl {
   BinTable bins;
   BinTable back_bins;  // enclosure check
   std::vector<Pose2D> back_queue;
-  // Backward cost-to-go (goal-rooted Dijkstra over reversed primitives).
-  struct CostNode {
+  // Backward reachability of the goal (Dijkstra over reversed primitives, search bins).
+  struct ReachNode {
     double x, y, yaw, g;
     bool settled;
   };
-  std::vector<CostNode> cost_nodes;
-  std::vector<std::pair<double, std::int32_t>> cost_open;  // min-heap with std::greater
-  BinTable cost_bins;
+  std::vector<ReachNode> reach_nodes;
+  std::vector<std::pair<double, std::int32_t>> reach_open;  // min-heap with std::greater
+  BinTable reach_bins;
   bool reach_closed = false;  // the backward search exhausted the goal's reachable bins
   int bins_x, bins_y;
   double origin_x, origin_y;
@@ -313,8 +313,8 @@ struct HybridAStar::Impl {
   // False only when the backward-reachable set is closed and the state's bin is not in it.
   bool in_reach(double x, double y, double yaw) const {
     if (!reach_closed) return true;
-    const std::int32_t i = cost_bins.find(bin_of(x, y, yaw));
-    return i >= 0 && cost_nodes[i].settled;
+    const std::int32_t i = reach_bins.find(bin_of(x, y, yaw));
+    return i >= 0 && reach_nodes[i].settled;
   }
 
   // Backward reachability of the goal over the search's own bins and footprint (Dijkstra order,
@@ -323,24 +323,31 @@ struct HybridAStar::Impl {
   // primitive are free (sparse check: a superset). Settles at most `backward_budget` bins; when
   // the set is exhausted first, reach_closed is set and every bin outside it is a dead end.
   void build_backward_reach(const Pose2D& goal, std::chrono::steady_clock::time_point deadline,
-                        std::size_t* settled) {
-    cost_nodes.clear();
-    cost_open.clear();
-    cost_bins.clear();
+                            std::size_t* settled) {
+    reach_nodes.clear();
+    reach_open.clear();
+    reach_bins.clear();
     const std::greater<std::pair<double, std::int32_t>> cmp;
     const GridMap& grid = map->grid;
+    // A bin is worth (re)opening when it is new, or open with a higher cost.
+    auto improves = [&](std::uint64_t b, double g) {
+      const std::int32_t e = reach_bins.find(b);
+      return e < 0 || (!reach_nodes[e].settled && reach_nodes[e].g > g);
+    };
+    auto open_bin = [&](std::uint64_t b, double x, double y, double yaw, double g) {
+      std::int32_t& slot = reach_bins.at(b);
+      if (slot < 0) {
+        slot = static_cast<std::int32_t>(reach_nodes.size());
+        reach_nodes.push_back({x, y, yaw, g, false});
+      } else {
+        reach_nodes[slot] = {x, y, yaw, g, false};
+      }
+      reach_open.push_back({g, slot});
+      std::push_heap(reach_open.begin(), reach_open.end(), cmp);
+    };
     auto seed = [&](const Pose2D& q, double g) {
       const std::uint64_t b = bin_of(q.x, q.y, q.yaw);
-      std::int32_t& slot = cost_bins.at(b);
-      if (slot >= 0 && cost_nodes[slot].g <= g) return;
-      if (slot < 0) {
-        slot = static_cast<std::int32_t>(cost_nodes.size());
-        cost_nodes.push_back({q.x, q.y, q.yaw, g, false});
-      } else {
-        cost_nodes[slot] = {q.x, q.y, q.yaw, g, false};
-      }
-      cost_open.push_back({g, slot});
-      std::push_heap(cost_open.begin(), cost_open.end(), cmp);
+      if (improves(b, g)) open_bin(b, q.x, q.y, q.yaw, g);
     };
     seed(goal, 0.0);
     // The forward search ends with a Dubins shot, whose last piece may be shorter than a
@@ -356,19 +363,19 @@ struct HybridAStar::Impl {
     }
     std::size_t n_settled = 0;
     bool exhausted = true;
-    while (!cost_open.empty()) {
-      std::pop_heap(cost_open.begin(), cost_open.end(), cmp);
-      const auto [gq, qi] = cost_open.back();
-      cost_open.pop_back();
-      if (cost_nodes[qi].settled || gq > cost_nodes[qi].g) continue;
+    while (!reach_open.empty()) {
+      std::pop_heap(reach_open.begin(), reach_open.end(), cmp);
+      const auto [gq, qi] = reach_open.back();
+      reach_open.pop_back();
+      if (reach_nodes[qi].settled || gq > reach_nodes[qi].g) continue;
       if (n_settled >= static_cast<std::size_t>(p.backward_budget) ||
           ((n_settled & 255) == 255 && std::chrono::steady_clock::now() > deadline)) {
         exhausted = false;
         break;
       }
-      cost_nodes[qi].settled = true;
+      reach_nodes[qi].settled = true;
       ++n_settled;
-      const CostNode q = cost_nodes[qi];
+      const ReachNode q = reach_nodes[qi];
       for (const Primitive& pr : prims) {
         double ryaw = q.yaw - pr.end_dyaw;
         if (ryaw > kPi) ryaw -= kTwoPi;
@@ -379,21 +386,11 @@ struct HybridAStar::Impl {
         if (!grid.contains(rx, ry)) continue;
         const std::uint64_t b = bin_of(rx, ry, ryaw);
         const double g = q.g + pr.cost;
-        const std::int32_t existing = cost_bins.find(b);
-        if (existing >= 0 && (cost_nodes[existing].settled || cost_nodes[existing].g <= g)) continue;
+        if (!improves(b, g)) continue;
         if (!checker->pose_free_cs(rx, ry, c, sn) ||
             !primitive_free(rx, ry, ryaw, pr, sparse_stride))
           continue;
-        std::int32_t idx = existing;
-        if (idx < 0) {
-          idx = static_cast<std::int32_t>(cost_nodes.size());
-          cost_nodes.push_back({rx, ry, ryaw, g, false});
-          cost_bins.at(b) = idx;
-        } else {
-          cost_nodes[idx] = {rx, ry, ryaw, g, false};
-        }
-        cost_open.push_back({g, idx});
-        std::push_heap(cost_open.begin(), cost_open.end(), cmp);
+        open_bin(b, rx, ry, ryaw, g);
       }
     }
     reach_closed = exhausted;

@@ -84,12 +84,17 @@ TEST(HybridAStar, GoalFacingAWallAtItsBackIsNoPathQuickly) {
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 2.0);
 }
 
+// 400 m x 400 m with a wall along the bottom; the goal's back is 1.2 m from it (unreachable).
+GridMap wall_at_bottom() { return test::make_grid(400, 400, 1.0, {{0, 399, 0, 1}}); }
+constexpr Pose2D kFarStart{200, 200, 0};
+constexpr Pose2D kGoalBackToWall{200, 3.3, kPi / 2};
+
 TEST(HybridAStar, TimeBudgetIsHonoured) {
   SearchParams sp;
   sp.enclosure_check_after = 0;
   sp.backward_after = 0;
-  Fixture f(test::make_grid(400, 400, 1.0, {{0, 399, 0, 1}}), 0.19, sp);
-  const auto r = f.search->search({200, 200, 0}, {200, 3.3, kPi / 2}, Clock::now() + std::chrono::milliseconds(50));
+  Fixture f(wall_at_bottom(), 0.19, sp);
+  const auto r = f.search->search(kFarStart, kGoalBackToWall, Clock::now() + std::chrono::milliseconds(50));
   EXPECT_EQ(r.status, SearchStatus::kTimeout);
 }
 
@@ -100,9 +105,9 @@ TEST(HybridAStar, ClosedBackwardReachabilityEndsTheSearchAtOnce) {
   SearchParams sp;
   sp.enclosure_check_after = 0;
   sp.backward_after = 50;
-  Fixture f(test::make_grid(400, 400, 1.0, {{0, 399, 0, 1}}), 0.19, sp);
+  Fixture f(wall_at_bottom(), 0.19, sp);
   const auto t0 = Clock::now();
-  const auto r = f.search->search({200, 200, 0}, {200, 3.3, kPi / 2}, Clock::now() + std::chrono::seconds(20));
+  const auto r = f.search->search(kFarStart, kGoalBackToWall, Clock::now() + std::chrono::seconds(20));
   EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.reason;
   EXPECT_NE(r.reason.find("search margin"), std::string::npos) << r.reason;
   EXPECT_LT(r.expansions, 100u);

@@ -22,6 +22,7 @@ add_library(ffrs_core
   src/obstacle_heuristic.cpp
   src/path_metrics.cpp
   src/planner.cpp
+  src/reachability_certificate.cpp
   src/robot.cpp
   src/smoother.cpp
   src/validation.cpp
@@ -61,6 +62,7 @@ if(BUILD_TESTING)
     test/test_hybrid_astar.cpp
     test/test_path_metrics.cpp
     test/test_planner.cpp
+    test/test_reachability_certificate.cpp
     test/test_smoother.cpp
   )
   target_link_libraries(ffrs_core_tests PRIVATE ffrs_core GTest::gtest_main ffrs_core_warnings)

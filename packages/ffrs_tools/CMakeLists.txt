@@ -29,7 +29,11 @@ add_executable(ffrs_bench src/ffrs_bench.cpp)
 target_link_libraries(ffrs_bench PRIVATE ffrs_core::ffrs_core ffrs_io::ffrs_io CLI11::CLI11
   Threads::Threads ffrs_tools_warnings)
 
-install(TARGETS ffrs_plan ffrs_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(ffrs_certify src/ffrs_certify.cpp)
+target_link_libraries(ffrs_certify PRIVATE ffrs_core::ffrs_core ffrs_io::ffrs_io CLI11::CLI11
+  ffrs_tools_warnings)
+
+install(TARGETS ffrs_plan ffrs_bench ffrs_certify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(BUILD_TESTING)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -1,0 +1,412 @@
+#include "ffrs_core/reachability_certificate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace ffrs {
+
+namespace {
+
+/// Open-addressing map from cell keys to a small state; keys are never erased.
+class CellTable {
+ public:
+  static constexpr std::uint8_t kAbsent = 0;
+  CellTable() { reset(1u << 16); }
+  void reset(std::size_t cap) {
+    keys_.assign(cap, kEmpty);
+    vals_.assign(cap, kAbsent);
+    size_ = 0;
+  }
+  std::size_t size() const { return size_; }
+  std::uint8_t get(std::uint64_t k) const {
+    std::size_t i = slot(k);
+    while (keys_[i] != kEmpty) {
+      if (keys_[i] == k) return vals_[i];
+      i = (i + 1) & (keys_.size() - 1);
+    }
+    return kAbsent;
+  }
+  void put(std::uint64_t k, std::uint8_t v) {
+    if (2 * (size_ + 1) > keys_.size()) grow();
+    std::size_t i = slot(k);
+    while (keys_[i] != kEmpty && keys_[i] != k) i = (i + 1) & (keys_.size() - 1);
+    if (keys_[i] == kEmpty) ++size_;
+    keys_[i] = k;
+    vals_[i] = v;
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  std::size_t slot(std::uint64_t k) const {
+    k ^= k >> 33;
+    k *= 0xff51afd7ed558ccdULL;
+    k ^= k >> 33;
+    return static_cast<std::size_t>(k) & (keys_.size() - 1);
+  }
+  void grow() {
+    std::vector<std::uint64_t> ok = std::move(keys_);
+    std::vector<std::uint8_t> ov = std::move(vals_);
+    reset(ok.size() * 2);
+    for (std::size_t i = 0; i < ok.size(); ++i)
+      if (ok[i] != kEmpty) put(ok[i], ov[i]);
+  }
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint8_t> vals_;
+  std::size_t size_ = 0;
+};
+
+constexpr std::uint8_t kVisited = 1;  // possibly free, reached by the flood
+constexpr std::uint8_t kBlocked = 2;  // no collision-free pose in the cell
+
+}  // namespace
+
+struct ReachabilityCertifier::Flood {
+  CellTable table;
+  std::vector<CertificateCell> queue;
+  std::vector<CertificateCell> scratch;
+};
+
+ReachabilityCertifier::ReachabilityCertifier(std::shared_ptr<const MapContext> map,
+                                             const RobotModel& robot,
+                                             const CertificateParams& params)
+    : map_(std::move(map)), robot_(robot), p_(params) {
+  const GridMap& g = map_->grid;
+  p_.cell = std::max(p_.cell, 1e-3);
+  p_.heading_bins = std::max(p_.heading_bins, 8);
+  p_.step = std::max(p_.step, 2.0 * p_.cell);
+  dtheta_ = kTwoPi / p_.heading_bins;
+  nx_ = static_cast<int>(std::ceil(g.size_x() / p_.cell));
+  ny_ = static_cast<int>(std::ceil(g.size_y() / p_.cell));
+  const Footprint& f = robot_.footprint;
+  const double circ = std::hypot(0.5 * f.length, 0.5 * f.width);
+  // Worst displacement of a footprint point between two poses of one cell: the centre moves
+  // at most the half diagonal, the heading at most half a heading cell; a hair more so that a
+  // touching eroded footprint (a collision for the checker) cannot hide a free pose.
+  erosion_ = 0.70710678118654752 * p_.cell + 0.5 * dtheta_ * circ + 1e-6;
+  Footprint e = f;
+  e.length = f.length - 2.0 * erosion_;
+  e.width = f.width - 2.0 * erosion_;
+  e.rear_overhang = f.rear_overhang - erosion_;
+  if (e.length > 0.0 && e.width > 0.0) eroded_ = std::make_unique<CollisionChecker>(map_, e, 0.0);
+  if (robot_.kappa_max > 0.0 && robot_.kappa_max * p_.step <= 0.5 * kPi) {
+    step_fwd_ = make_boxes(+1, p_.step, p_.step, true);
+    step_bwd_ = make_boxes(-1, p_.step, p_.step, true);
+  }
+}
+
+std::uint64_t ReachabilityCertifier::key(const CertificateCell& c) const {
+  return (static_cast<std::uint64_t>(c.k) * static_cast<std::uint64_t>(ny_) +
+          static_cast<std::uint64_t>(c.iy)) *
+             static_cast<std::uint64_t>(nx_) +
+         static_cast<std::uint64_t>(c.ix);
+}
+
+CertificateCell ReachabilityCertifier::cell_of(const Pose2D& pose) const {
+  const Point2 o = map_->grid.origin();
+  const double a = robot_.footprint.center_offset();
+  const double cx = pose.x + a * std::cos(pose.yaw), cy = pose.y + a * std::sin(pose.yaw);
+  CertificateCell c;
+  c.ix = static_cast<int>(std::floor((cx - o.x) / p_.cell));
+  c.iy = static_cast<int>(std::floor((cy - o.y) / p_.cell));
+  int k = static_cast<int>(std::floor(mod2pi(pose.yaw) / dtheta_ + 0.5));
+  c.k = ((k % p_.heading_bins) + p_.heading_bins) % p_.heading_bins;
+  return c;
+}
+
+bool ReachabilityCertifier::possibly_free(const CertificateCell& c) const {
+  if (c.ix < 0 || c.iy < 0 || c.ix >= nx_ || c.iy >= ny_) return false;
+  if (!eroded_) return true;  // footprint smaller than the cells: no test possible
+  const Point2 o = map_->grid.origin();
+  const double th = c.k * dtheta_;
+  const double cs = std::cos(th), sn = std::sin(th);
+  const double a = robot_.footprint.center_offset();
+  const double cx = o.x + (c.ix + 0.5) * p_.cell, cy = o.y + (c.iy + 0.5) * p_.cell;
+  // The eroded checker places its rectangle's centre a' = a ahead of the pose it is given
+  // (length and overhang shrink by the same amount on both ends), so hand it the rear axle.
+  return eroded_->pose_free_cs(cx - a * cs, cy - a * sn, cs, sn);
+}
+
+std::vector<ReachabilityCertifier::OffsetBox> ReachabilityCertifier::make_boxes(
+    int dir, double min_len, double max_len, bool exact) const {
+  const double kappa = robot_.kappa_max;
+  const double a = robot_.footprint.center_offset();
+  max_len = std::min(max_len, p_.step);
+  min_len = std::clamp(min_len, 0.0, max_len);
+  const double turn = kappa * max_len;  // largest heading change [rad], <= pi / 2
+  // Variable length: offsets (f ahead, l across) of a path's rear-axle end in its start frame,
+  // for lengths in [min_len, max_len]: f in [sin(kappa min) / kappa, max], |l| <= (1 - cos
+  // turn) / kappa, whatever the end heading.
+  const double f_lo_any = std::sin(kappa * min_len) / kappa;
+  const double l_hi_any = (1.0 - std::cos(turn)) / kappa;
+  std::vector<OffsetBox> boxes;
+  const int span = static_cast<int>(std::ceil((turn + dtheta_) / dtheta_));
+  for (int d = -span; d <= span; ++d) {
+    // Heading of the neighbour minus the heading of the pose: psi in [d - 1, d + 1] cells.
+    const double psi_lo = std::max(-turn, (d - 1) * dtheta_);
+    const double psi_hi = std::min(turn, (d + 1) * dtheta_);
+    if (psi_lo > psi_hi) continue;
+    double f_lo = f_lo_any, f_hi = max_len, l_lo = -l_hi_any, l_hi = l_hi_any;
+    if (exact) {
+      // Length exactly max_len, end heading psi in [psi_lo, psi_hi]. Every such heading profile
+      // lies between the envelopes lo(s) = max(-k s, psi_lo - k (L - s)) and
+      // hi(s) = min(k s, psi_hi + k (L - s)), and |angles| <= pi / 2, so
+      // l = int sin(theta) lies in [int sin(lo), int sin(hi)] (closed form), and
+      // f = int cos(theta) between the integrals of cos of the largest and smallest |theta|
+      // the envelopes allow (a Riemann sum with each piece bounded outward).
+      const double L = max_len;
+      const double s_hi = (psi_hi + kappa * L) / (2.0 * kappa);
+      const double s_lo = (kappa * L - psi_lo) / (2.0 * kappa);
+      l_hi = (1.0 + std::cos(psi_hi) - 2.0 * std::cos(kappa * s_hi)) / kappa;
+      l_lo = -(1.0 + std::cos(psi_lo) - 2.0 * std::cos(kappa * s_lo)) / kappa;
+      constexpr int kPieces = 512;
+      const double ds = L / kPieces, wiggle = 0.5 * kappa * ds;
+      f_lo = f_hi = 0.0;
+      for (int i = 0; i < kPieces; ++i) {
+        const double s = (i + 0.5) * ds;
+        const double hi = std::min(kappa * s, psi_hi + kappa * (L - s));
+        const double lo = std::max(-kappa * s, psi_lo - kappa * (L - s));
+        const double far = std::min(0.5 * kPi, std::max(std::abs(hi), std::abs(lo)) + wiggle);
+        const double near =
+            std::max(0.0, (lo > 0.0 ? lo : (hi < 0.0 ? -hi : 0.0)) - wiggle);
+        f_lo += ds * std::cos(far);
+        f_hi += ds * std::cos(near);
+      }
+      f_lo -= 1e-9;
+      f_hi = std::min(f_hi + 1e-9, L);
+    }
+    // Driving backwards from the pose, the same profile mirrors: rear axle at (-f, -l).
+    if (dir < 0) {
+      std::swap(f_lo, f_hi);
+      f_lo = -f_lo;
+      f_hi = -f_hi;
+      std::swap(l_lo, l_hi);
+      l_lo = -l_lo;
+      l_hi = -l_hi;
+    }
+    // Offset of the neighbour's footprint centre from the pose's, in the pose's frame:
+    // g = (rear-axle offset) + a (cos psi - 1, sin psi).
+    const double cos_lo = std::min(std::cos(psi_lo), std::cos(psi_hi));
+    const double cos_hi =
+        (psi_lo <= 0.0 && psi_hi >= 0.0) ? 1.0 : std::max(std::cos(psi_lo), std::cos(psi_hi));
+    const double sin_lo = std::sin(psi_lo), sin_hi = std::sin(psi_hi);
+    OffsetBox b;
+    b.d = d;
+    b.gx_lo = f_lo + (a >= 0.0 ? a * (cos_lo - 1.0) : a * (cos_hi - 1.0));
+    b.gx_hi = f_hi + (a >= 0.0 ? a * (cos_hi - 1.0) : a * (cos_lo - 1.0));
+    b.gy_lo = l_lo + (a >= 0.0 ? a * sin_lo : a * sin_hi);
+    b.gy_hi = l_hi + (a >= 0.0 ? a * sin_hi : a * sin_lo);
+    b.g_max = std::max(std::max(std::hypot(b.gx_lo, b.gy_lo), std::hypot(b.gx_lo, b.gy_hi)),
+                       std::max(std::hypot(b.gx_hi, b.gy_lo), std::hypot(b.gx_hi, b.gy_hi)));
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
+void ReachabilityCertifier::neighbours(const CertificateCell& c, int dir, double min_len,
+                                       double max_len, std::vector<CertificateCell>* out) const {
+  expand(c, make_boxes(dir, min_len, max_len, false), out);
+}
+
+void ReachabilityCertifier::step_neighbours(const CertificateCell& c, int dir,
+                                            std::vector<CertificateCell>* out) const {
+  expand(c, dir > 0 ? step_fwd_ : step_bwd_, out);
+}
+
+void ReachabilityCertifier::expand(const CertificateCell& c, const std::vector<OffsetBox>& boxes,
+                                   std::vector<CertificateCell>* out) const {
+  const double h = p_.cell;
+  const double th = c.k * dtheta_;
+  const double cs = std::cos(th), sn = std::sin(th);
+  const Point2 o = map_->grid.origin();
+  const double ccx = o.x + (c.ix + 0.5) * h, ccy = o.y + (c.iy + 0.5) * h;
+  // Both cells' position boxes, seen in the rotated frame, fit in squares of this half edge.
+  const double hbox = h * (std::abs(cs) + std::abs(sn));
+  for (const OffsetBox& b : boxes) {
+    // The pose's heading is within half a cell of the cell's: rotating g by that moves the end
+    // by at most that angle times |g|.
+    const double slack = hbox + 0.5 * dtheta_ * b.g_max + 1e-9;
+    const double ux_lo = b.gx_lo - slack, ux_hi = b.gx_hi + slack;
+    const double uy_lo = b.gy_lo - slack, uy_hi = b.gy_hi + slack;
+    // World bounding box of that rotated rectangle, as a range of cell centres.
+    double wx_lo = std::numeric_limits<double>::infinity(), wx_hi = -wx_lo;
+    double wy_lo = wx_lo, wy_hi = -wx_lo;
+    for (int corner = 0; corner < 4; ++corner) {
+      const double ux = (corner & 1) ? ux_hi : ux_lo, uy = (corner & 2) ? uy_hi : uy_lo;
+      const double wx = ccx + cs * ux - sn * uy, wy = ccy + sn * ux + cs * uy;
+      wx_lo = std::min(wx_lo, wx);
+      wx_hi = std::max(wx_hi, wx);
+      wy_lo = std::min(wy_lo, wy);
+      wy_hi = std::max(wy_hi, wy);
+    }
+    const int i0 = std::max(0, static_cast<int>(std::floor((wx_lo - o.x) / h - 0.5)));
+    const int i1 = std::min(nx_ - 1, static_cast<int>(std::ceil((wx_hi - o.x) / h - 0.5)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((wy_lo - o.y) / h - 0.5)));
+    const int j1 = std::min(ny_ - 1, static_cast<int>(std::ceil((wy_hi - o.y) / h - 0.5)));
+    const int kn = (((c.k + b.d) % p_.heading_bins) + p_.heading_bins) % p_.heading_bins;
+    for (int j = j0; j <= j1; ++j) {
+      const double dy = o.y + (j + 0.5) * h - ccy;
+      for (int i = i0; i <= i1; ++i) {
+        const double dx = o.x + (i + 0.5) * h - ccx;
+        const double ux = cs * dx + sn * dy, uy = -sn * dx + cs * dy;
+        if (ux < ux_lo || ux > ux_hi || uy < uy_lo || uy > uy_hi) continue;
+        out->push_back({i, j, kn});
+      }
+    }
+  }
+}
+
+std::vector<CertificateCell> ReachabilityCertifier::one_step_cells(const CertificateCell& end,
+                                                                  int dir) const {
+  std::vector<CertificateCell> cand{end}, out;
+  neighbours(end, dir, 0.0, p_.step, &cand);
+  CellTable seen;
+  for (const CertificateCell& c : cand) {
+    const std::uint64_t k = key(c);
+    if (seen.get(k) != CellTable::kAbsent) continue;
+    seen.put(k, kVisited);
+    if (c == end || possibly_free(c)) out.push_back(c);
+  }
+  return out;
+}
+
+CertificateResult ReachabilityCertifier::certify(const Pose2D& start, const Pose2D& goal) {
+  CertificateResult res;
+  if (!is_finite(start) || !is_finite(goal) || step_fwd_.empty()) {
+    res.verdict = CertificateVerdict::kInvalid;
+    res.reason = "non-finite pose, or kappa_max * step outside (0, pi/2]";
+    return res;
+  }
+  const CertificateCell cs = cell_of(start), cg = cell_of(goal);
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(p_.time_budget_s));
+  if (!possibly_free(cs) || !possibly_free(cg)) {
+    res.verdict = CertificateVerdict::kUnreachable;
+    res.reason =
+        !possibly_free(cs) ? "the start pose is in collision" : "the goal pose is in collision";
+    return res;
+  }
+  // A path of length L = m step + r, r in [0, step). Sampled every step from the start, its
+  // last sample lies in a cell of `near_goal` (it reaches the goal within one step); sampled
+  // every step back from the goal, its first sample lies in a cell of `near_start`. Each flood
+  // grows from its own end with exact-length steps and meets the other end's set.
+  CellTable near_goal, near_start;
+  for (const CertificateCell& c : one_step_cells(cg, -1)) near_goal.put(key(c), kVisited);
+  for (const CertificateCell& c : one_step_cells(cs, +1)) near_start.put(key(c), kVisited);
+  if (near_goal.get(key(cs)) == kVisited || near_start.get(key(cg)) == kVisited) {
+    res.reason = "no proof: the start is within one step of the goal";
+    return res;
+  }
+  // Both floods advance in turns, so an enclosed side is found even when the other side's
+  // flood is large. Index 0: cells of samples that reach the goal (dir -1); index 1: cells
+  // reachable from the start (dir +1).
+  Flood fl[2];
+  const CellTable* other[2] = {&near_start, &near_goal};
+  const CertificateCell root[2] = {cg, cs};
+  std::size_t head[2] = {0, 0};
+  bool met[2] = {false, false};
+  for (int side = 0; side < 2; ++side) {
+    fl[side].queue.push_back(root[side]);
+    fl[side].table.put(key(root[side]), kVisited);
+  }
+  bool out_of_budget = false;
+  constexpr std::size_t kBatch = 64;
+  for (std::size_t turn = 0; !(met[0] && met[1]); ++turn) {
+    if ((turn & 3) == 0 && std::chrono::steady_clock::now() > deadline) {
+      out_of_budget = true;
+      break;
+    }
+    bool grew = false;
+    for (int side = 0; side < 2; ++side) {
+      Flood& f = fl[side];
+      if (met[side]) continue;
+      if (f.queue.size() > p_.max_cells) {
+        met[side] = true;  // out of budget: no verdict from this side
+        out_of_budget = true;
+        continue;
+      }
+      const int dir = side == 0 ? -1 : +1;
+      for (std::size_t n_exp = 0; n_exp < kBatch && head[side] < f.queue.size() && !met[side];
+           ++n_exp) {
+        f.scratch.clear();
+        step_neighbours(f.queue[head[side]++], dir, &f.scratch);
+        for (const CertificateCell& n : f.scratch) {
+          const std::uint64_t k = key(n);
+          if (other[side]->get(k) == kVisited) {
+            met[side] = true;
+            break;
+          }
+          const std::uint8_t st = f.table.get(k);
+          if (st == kVisited || st == kBlocked) continue;
+          if (!possibly_free(n)) {
+            f.table.put(k, kBlocked);
+            continue;
+          }
+          f.table.put(k, kVisited);
+          f.queue.push_back(n);
+        }
+      }
+      if (!met[side] && head[side] == f.queue.size()) {
+        // Exhausted without meeting the other end: the proof.
+        res.verdict = CertificateVerdict::kUnreachable;
+        res.cells = f.queue.size();
+        res.reason = side == 0 ? "proof: the goal can only be reached from " +
+                                     std::to_string(f.queue.size()) +
+                                     " abstract cells, none holding the start"
+                               : "proof: from the start only " + std::to_string(f.queue.size()) +
+                                     " abstract cells can be reached, none next to the goal";
+        return res;
+      }
+      grew = true;
+    }
+    if (!grew) break;
+  }
+  res.cells = fl[0].queue.size() + fl[1].queue.size();
+  res.reason = out_of_budget ? "no proof: budget exhausted (" + std::to_string(res.cells) + " cells)"
+                             : "no proof: the abstraction connects start and goal";
+  return res;
+}
+
+double ReachabilityCertifier::length_lower_bound(const Pose2D& start, const Pose2D& goal) {
+  if (!is_finite(start) || !is_finite(goal) || step_fwd_.empty()) return -1.0;
+  const CertificateCell cs = cell_of(start), cg = cell_of(goal);
+  if (!possibly_free(cs) || !possibly_free(cg)) return std::numeric_limits<double>::infinity();
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(p_.time_budget_s));
+  // L = m step + r: the m-th sample lies in `last`, and m is at least the first breadth-first
+  // layer that meets `last`.
+  CellTable last;
+  for (const CertificateCell& c : one_step_cells(cg, -1)) last.put(key(c), kVisited);
+  if (last.get(key(cs)) == kVisited) return 0.0;
+  Flood fl;
+  fl.table.put(key(cs), kVisited);
+  std::vector<CertificateCell> layer{cs}, next;
+  for (int m = 1;; ++m) {
+    next.clear();
+    for (std::size_t i = 0; i < layer.size(); ++i) {
+      if ((i & 255) == 0 && std::chrono::steady_clock::now() > deadline) return -1.0;
+      fl.scratch.clear();
+      step_neighbours(layer[i], +1, &fl.scratch);
+      for (const CertificateCell& n : fl.scratch) {
+        const std::uint64_t k = key(n);
+        if (last.get(k) == kVisited) return m * p_.step;
+        const std::uint8_t s = fl.table.get(k);
+        if (s == kVisited || s == kBlocked) continue;
+        if (!possibly_free(n)) {
+          fl.table.put(k, kBlocked);
+          continue;
+        }
+        fl.table.put(k, kVisited);
+        next.push_back(n);
+      }
+    }
+    if (next.empty()) return std::numeric_limits<double>::infinity();
+    if (fl.table.size() > 4 * p_.max_cells) return -1.0;
+    std::swap(layer, next);
+  }
+}
+
+}  // namespace ffrs

@@ -1,0 +1,168 @@
+// ffrs_certify: sound proofs of infeasibility for the queries a benchmark run did not solve, and
+// sound lower bounds on the length of the ones it solved (ffrs_core/reachability_certificate.hpp).
+// It reads the run's summary.csv (ffrs_bench --out DIR) and writes certificate.csv next to it.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "ffrs_core/dubins.hpp"
+#include "ffrs_core/reachability_certificate.hpp"
+#include "ffrs_io/map_io.hpp"
+#include "ffrs_io/problem_io.hpp"
+
+namespace {
+
+/// id -> (status, length_m) from an ffrs_bench summary.csv.
+bool read_summary(const std::string& path, std::map<int, std::pair<std::string, double>>* out,
+                  std::string* err) {
+  std::ifstream in(path);
+  if (!in) {
+    *err = "cannot read " + path;
+    return false;
+  }
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("id,status", 0) != 0) {
+    *err = path + ": not a summary.csv (header must start with id,status)";
+    return false;
+  }
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string id, status, time_ms, planner_status, source, length;
+    std::getline(ss, id, ',');
+    std::getline(ss, status, ',');
+    std::getline(ss, time_ms, ',');
+    std::getline(ss, planner_status, ',');
+    std::getline(ss, source, ',');
+    std::getline(ss, length, ',');
+    try {
+      (*out)[std::stoi(id)] = {status, length.empty() ? 0.0 : std::stod(length)};
+    } catch (const std::exception&) {
+      *err = path + ": bad row: " + line;
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ffrs_certify: prove failed benchmark queries infeasible, bound solved lengths"};
+  std::string problem_path, run_dir;
+  ffrs::CertificateParams cp;
+  bool lower_bounds = false;
+  std::vector<int> only;
+  app.add_option("--problem", problem_path, "problem.yaml (bench README format)")->required();
+  app.add_option("--run", run_dir, "output folder of an ffrs_bench run (its summary.csv)")
+      ->required();
+  app.add_option("--cell", cp.cell, "position cell of the abstraction [m]");
+  app.add_option("--heading-bins", cp.heading_bins, "heading cells over 2 pi");
+  app.add_option("--step", cp.step, "longest sample spacing [m]");
+  app.add_option("--max-cells", cp.max_cells, "flood budget per query and direction");
+  app.add_option("--time-budget", cp.time_budget_s, "budget per query [s]");
+  app.add_flag("--lower-bounds", lower_bounds,
+               "also bound the length of every solved query (slower)");
+  app.add_option("--ids", only, "only these query ids");
+  CLI11_PARSE(app, argc, argv);
+
+  std::string err;
+  auto problem = ffrs::io::load_problem(problem_path, &err);
+  if (!problem) {
+    std::cerr << "ffrs_certify: " << err << "\n";
+    return 2;
+  }
+  auto grid = ffrs::io::load_map_yaml(problem->map_yaml, &err);
+  if (!grid) {
+    std::cerr << "ffrs_certify: " << err << "\n";
+    return 2;
+  }
+  std::map<int, std::pair<std::string, double>> summary;
+  if (!read_summary(run_dir + "/summary.csv", &summary, &err)) {
+    std::cerr << "ffrs_certify: " << err << "\n";
+    return 2;
+  }
+  auto ctx = std::make_shared<const ffrs::MapContext>(std::move(*grid));
+  ffrs::ReachabilityCertifier cert(ctx, problem->robot, cp);
+  const double radius = 1.0 / problem->robot.kappa_max;
+
+  std::ofstream out(run_dir + "/certificate.csv");
+  out << "id,run_status,verdict,cells,ms,length_m,lower_bound_m,dubins_m,reason\n";
+  int failed = 0, proven = 0, solved = 0, proven_solved = 0, bounded = 0;
+  double sum_ratio = 0.0, sum_lb_ratio = 0.0;
+  std::vector<int> unproven;
+  for (const ffrs::io::Query& q : problem->queries) {
+    if (!only.empty() && std::find(only.begin(), only.end(), q.id) == only.end()) continue;
+    auto it = summary.find(q.id);
+    if (it == summary.end()) continue;
+    const bool ok = it->second.first == "ok";
+    const double dub = ffrs::dubins_distance(q.start, q.goal, radius);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string verdict = "-", reason;
+    std::size_t cells = 0;
+    double lb = -1.0;
+    if (!ok) {
+      ++failed;
+      const ffrs::CertificateResult r = cert.certify(q.start, q.goal);
+      cells = r.cells;
+      reason = r.reason;
+      verdict = r.verdict == ffrs::CertificateVerdict::kUnreachable ? "unreachable"
+                : r.verdict == ffrs::CertificateVerdict::kInvalid   ? "invalid"
+                                                                    : "not_proven";
+      if (r.verdict == ffrs::CertificateVerdict::kUnreachable)
+        ++proven;
+      else
+        unproven.push_back(q.id);
+    } else {
+      ++solved;
+      if (lower_bounds) {
+        lb = cert.length_lower_bound(q.start, q.goal);
+        if (std::isinf(lb)) {
+          // A solved query proven infeasible would be a bug in the proof or in the path check.
+          ++proven_solved;
+          verdict = "CONTRADICTION";
+        } else if (lb >= 0.0 && dub > 0.0) {
+          ++bounded;
+          sum_ratio += it->second.second / dub;
+          sum_lb_ratio += std::max(lb, dub) / dub;
+          verdict = "bounded";
+        }
+      }
+    }
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%d,%s,%s,%zu,%.1f,%.3f,%.3f,%.3f,", q.id,
+                  it->second.first.c_str(), verdict.c_str(), cells, ms, it->second.second, lb,
+                  dub);
+    out << buf << '"' << reason << "\"\n";
+    if (!ok) std::cout << q.id << ": " << verdict << " (" << reason << ", " << ms << " ms)\n";
+  }
+  const int n = solved + failed;
+  std::printf("abstraction: cell %.3f m, %d heading cells, step %.2f m, erosion %.3f m\n",
+              cp.cell, cp.heading_bins, cp.step, cert.erosion());
+  std::printf("queries %d: solved %d, failed %d, of which proven infeasible %d\n", n, solved,
+              failed, proven);
+  if (n > 0)
+    std::printf("feasible at most %d of %d (%.1f %%); solved %.1f %% of those\n", n - proven, n,
+                100.0 * (n - proven) / n, n - proven > 0 ? 100.0 * solved / (n - proven) : 0.0);
+  if (!unproven.empty()) {
+    std::printf("failures without a proof:");
+    for (int id : unproven) std::printf(" %d", id);
+    std::printf("\n");
+  }
+  if (lower_bounds && bounded > 0)
+    std::printf("length / Dubins over %d bounded solved queries: run %.4f, lower bound %.4f\n",
+                bounded, sum_ratio / bounded, sum_lb_ratio / bounded);
+  if (proven_solved > 0) {
+    std::printf("ERROR: %d solved queries proven infeasible\n", proven_solved);
+    return 1;
+  }
+  std::printf("wrote %s/certificate.csv\n", run_dir.c_str());
+  return 0;
+}

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "ffrs_core/dubins.hpp"
@@ -63,7 +64,9 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--cell", cp.cell, "position cell of the abstraction [m]");
   app.add_option("--heading-bins", cp.heading_bins, "heading cells over 2 pi");
-  app.add_option("--step", cp.step, "longest sample spacing [m]");
+  std::vector<double> steps{2.0, 3.0};
+  app.add_option("--step", steps,
+                 "sample spacings [m] to try in turn (each a separate sound abstraction)");
   app.add_option("--max-cells", cp.max_cells, "flood budget per query and direction");
   app.add_option("--time-budget", cp.time_budget_s, "budget per query [s]");
   app.add_flag("--lower-bounds", lower_bounds,
@@ -88,7 +91,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   auto ctx = std::make_shared<const ffrs::MapContext>(std::move(*grid));
-  ffrs::ReachabilityCertifier cert(ctx, problem->robot, cp);
+  std::vector<std::unique_ptr<ffrs::ReachabilityCertifier>> certs;
+  for (double st : steps) {
+    ffrs::CertificateParams c = cp;
+    c.step = st;
+    certs.push_back(std::make_unique<ffrs::ReachabilityCertifier>(ctx, problem->robot, c));
+  }
+  ffrs::ReachabilityCertifier& cert = *certs.front();
   const double radius = 1.0 / problem->robot.kappa_max;
 
   std::ofstream out(run_dir + "/certificate.csv");
@@ -108,7 +117,14 @@ int main(int argc, char** argv) {
     double lb = -1.0;
     if (!ok) {
       ++failed;
-      const ffrs::CertificateResult r = cert.certify(q.start, q.goal);
+      ffrs::CertificateResult r;
+      for (std::size_t i = 0; i < certs.size(); ++i) {
+        r = certs[i]->certify(q.start, q.goal);
+        if (r.verdict != ffrs::CertificateVerdict::kNotProven) {
+          r.reason += " (step " + std::to_string(steps[i]).substr(0, 4) + " m)";
+          break;
+        }
+      }
       cells = r.cells;
       reason = r.reason;
       verdict = r.verdict == ffrs::CertificateVerdict::kUnreachable ? "unreachable"
@@ -144,8 +160,10 @@ int main(int argc, char** argv) {
     if (!ok) std::cout << q.id << ": " << verdict << " (" << reason << ", " << ms << " ms)\n";
   }
   const int n = solved + failed;
-  std::printf("abstraction: cell %.3f m, %d heading cells, step %.2f m, erosion %.3f m\n",
-              cp.cell, cp.heading_bins, cp.step, cert.erosion());
+  std::printf("abstraction: cell %.3f m, %d heading cells, erosion %.3f m, steps [m]:", cp.cell,
+              cp.heading_bins, cert.erosion());
+  for (double st : steps) std::printf(" %.2f", st);
+  std::printf("\n");
   std::printf("queries %d: solved %d, failed %d, of which proven infeasible %d\n", n, solved,
               failed, proven);
   if (n > 0)

@@ -72,23 +72,23 @@ ReachabilityCertifier::ReachabilityCertifier(std::shared_ptr<const MapContext> m
                                              const RobotModel& robot,
                                              const CertificateParams& params)
     : map_(std::move(map)), robot_(robot), p_(params) {
-  const GridMap& g = map_->grid;
   p_.cell = std::max(p_.cell, 1e-3);
-  p_.heading_bins = std::max(p_.heading_bins, 8);
+  p_.cell_across = p_.cell_across > 0.0 ? std::max(p_.cell_across, 1e-3) : p_.cell;
+  p_.heading_bins = std::clamp(p_.heading_bins, 8, 1 << 12);
   p_.step = std::max(p_.step, 2.0 * p_.cell);
   dtheta_ = kTwoPi / p_.heading_bins;
-  nx_ = static_cast<int>(std::ceil(g.size_x() / p_.cell));
-  ny_ = static_cast<int>(std::ceil(g.size_y() / p_.cell));
   const Footprint& f = robot_.footprint;
-  const double circ = std::hypot(0.5 * f.length, 0.5 * f.width);
-  // Worst displacement of a footprint point between two poses of one cell: the centre moves
-  // at most the half diagonal, the heading at most half a heading cell; a hair more so that a
-  // touching eroded footprint (a collision for the checker) cannot hide a free pose.
-  erosion_ = 0.70710678118654752 * p_.cell + 0.5 * dtheta_ * circ + 1e-6;
+  // Worst displacement of a footprint point between a pose of the cell and the cell's centre
+  // pose, along and across the heading: half the cell plus half a heading cell times the
+  // farthest point's distance; a hair more so that a touching eroded footprint (a collision for
+  // the checker) cannot hide a free pose.
+  const double far = std::hypot(0.5 * f.length + 0.5 * p_.cell, 0.5 * f.width + 0.5 * p_.cell_across);
+  erosion_along_ = 0.5 * p_.cell + 0.5 * dtheta_ * far + 1e-6;
+  erosion_ = 0.5 * p_.cell_across + 0.5 * dtheta_ * far + 1e-6;
   Footprint e = f;
-  e.length = f.length - 2.0 * erosion_;
+  e.length = f.length - 2.0 * erosion_along_;
   e.width = f.width - 2.0 * erosion_;
-  e.rear_overhang = f.rear_overhang - erosion_;
+  e.rear_overhang = f.rear_overhang - erosion_along_;
   if (e.length > 0.0 && e.width > 0.0) eroded_ = std::make_unique<CollisionChecker>(map_, e, 0.0);
   if (robot_.kappa_max > 0.0 && robot_.kappa_max * p_.step <= 0.5 * kPi) {
     step_fwd_ = make_boxes(+1, p_.step, p_.step, true);
@@ -97,35 +97,42 @@ ReachabilityCertifier::ReachabilityCertifier(std::shared_ptr<const MapContext> m
 }
 
 std::uint64_t ReachabilityCertifier::key(const CertificateCell& c) const {
-  return (static_cast<std::uint64_t>(c.k) * static_cast<std::uint64_t>(ny_) +
-          static_cast<std::uint64_t>(c.iy)) *
-             static_cast<std::uint64_t>(nx_) +
-         static_cast<std::uint64_t>(c.ix);
+  constexpr std::int64_t kOff = std::int64_t{1} << 25;
+  return (static_cast<std::uint64_t>(c.k) << 52) |
+         (static_cast<std::uint64_t>(c.iu + kOff) << 26) | static_cast<std::uint64_t>(c.iv + kOff);
+}
+
+Point2 ReachabilityCertifier::centre(const CertificateCell& c) const {
+  const Point2 o = map_->grid.origin();
+  const double th = c.k * dtheta_, cs = std::cos(th), sn = std::sin(th);
+  const double u = (c.iu + 0.5) * p_.cell, v = (c.iv + 0.5) * p_.cell_across;
+  return {o.x + cs * u - sn * v, o.y + sn * u + cs * v};
 }
 
 CertificateCell ReachabilityCertifier::cell_of(const Pose2D& pose) const {
   const Point2 o = map_->grid.origin();
   const double a = robot_.footprint.center_offset();
-  const double cx = pose.x + a * std::cos(pose.yaw), cy = pose.y + a * std::sin(pose.yaw);
+  const double cx = pose.x + a * std::cos(pose.yaw) - o.x;
+  const double cy = pose.y + a * std::sin(pose.yaw) - o.y;
   CertificateCell c;
-  c.ix = static_cast<int>(std::floor((cx - o.x) / p_.cell));
-  c.iy = static_cast<int>(std::floor((cy - o.y) / p_.cell));
   int k = static_cast<int>(std::floor(mod2pi(pose.yaw) / dtheta_ + 0.5));
   c.k = ((k % p_.heading_bins) + p_.heading_bins) % p_.heading_bins;
+  const double th = c.k * dtheta_, cs = std::cos(th), sn = std::sin(th);
+  c.iu = static_cast<int>(std::floor((cs * cx + sn * cy) / p_.cell));
+  c.iv = static_cast<int>(std::floor((-sn * cx + cs * cy) / p_.cell_across));
   return c;
 }
 
 bool ReachabilityCertifier::possibly_free(const CertificateCell& c) const {
-  if (c.ix < 0 || c.iy < 0 || c.ix >= nx_ || c.iy >= ny_) return false;
+  const Point2 m = centre(c);
+  if (!map_->grid.contains(m.x, m.y)) return false;  // the footprint would leave the map
   if (!eroded_) return true;  // footprint smaller than the cells: no test possible
-  const Point2 o = map_->grid.origin();
   const double th = c.k * dtheta_;
   const double cs = std::cos(th), sn = std::sin(th);
   const double a = robot_.footprint.center_offset();
-  const double cx = o.x + (c.ix + 0.5) * p_.cell, cy = o.y + (c.iy + 0.5) * p_.cell;
   // The eroded checker places its rectangle's centre a' = a ahead of the pose it is given
   // (length and overhang shrink by the same amount on both ends), so hand it the rear axle.
-  return eroded_->pose_free_cs(cx - a * cs, cy - a * sn, cs, sn);
+  return eroded_->pose_free_cs(m.x - a * cs, m.y - a * sn, cs, sn);
 }
 
 std::vector<ReachabilityCertifier::OffsetBox> ReachabilityCertifier::make_boxes(
@@ -216,41 +223,44 @@ void ReachabilityCertifier::step_neighbours(const CertificateCell& c, int dir,
 
 void ReachabilityCertifier::expand(const CertificateCell& c, const std::vector<OffsetBox>& boxes,
                                    std::vector<CertificateCell>* out) const {
-  const double h = p_.cell;
+  const double hu = p_.cell, hv = p_.cell_across;
   const double th = c.k * dtheta_;
-  const double cs = std::cos(th), sn = std::sin(th);
-  const Point2 o = map_->grid.origin();
-  const double ccx = o.x + (c.ix + 0.5) * h, ccy = o.y + (c.iy + 0.5) * h;
-  // Both cells' position boxes, seen in the rotated frame, fit in squares of this half edge.
-  const double hbox = h * (std::abs(cs) + std::abs(sn));
-  for (const OffsetBox& b : boxes) {
-    // The pose's heading is within half a cell of the cell's: rotating g by that moves the end
-    // by at most that angle times |g|.
-    const double slack = hbox + 0.5 * dtheta_ * b.g_max + 1e-9;
-    const double ux_lo = b.gx_lo - slack, ux_hi = b.gx_hi + slack;
-    const double uy_lo = b.gy_lo - slack, uy_hi = b.gy_hi + slack;
-    // World bounding box of that rotated rectangle, as a range of cell centres.
-    double wx_lo = std::numeric_limits<double>::infinity(), wx_hi = -wx_lo;
-    double wy_lo = wx_lo, wy_hi = -wx_lo;
-    for (int corner = 0; corner < 4; ++corner) {
-      const double ux = (corner & 1) ? ux_hi : ux_lo, uy = (corner & 2) ? uy_hi : uy_lo;
-      const double wx = ccx + cs * ux - sn * uy, wy = ccy + sn * ux + cs * uy;
-      wx_lo = std::min(wx_lo, wx);
-      wx_hi = std::max(wx_hi, wx);
-      wy_lo = std::min(wy_lo, wy);
-      wy_hi = std::max(wy_hi, wy);
-    }
-    const int i0 = std::max(0, static_cast<int>(std::floor((wx_lo - o.x) / h - 0.5)));
-    const int i1 = std::min(nx_ - 1, static_cast<int>(std::ceil((wx_hi - o.x) / h - 0.5)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((wy_lo - o.y) / h - 0.5)));
-    const int j1 = std::min(ny_ - 1, static_cast<int>(std::ceil((wy_hi - o.y) / h - 0.5)));
+  // Cell centre relative to the map origin, in the cell's own (heading) frame.
+  const double cu = (c.iu + 0.5) * hu, cv = (c.iv + 0.5) * hv;
+    for (const OffsetBox& b : boxes) {
+    // In the source cell's frame the neighbour's centre lies in S = cell centre + g-box, grown
+    // by the source cell (half hu along, half hv across) and by the pose's heading spread
+    // (half a heading cell times |g|).
+    const double rho = 0.5 * dtheta_ * b.g_max + 1e-9;
+    const double s_ulo = cu + b.gx_lo - 0.5 * hu - rho, s_uhi = cu + b.gx_hi + 0.5 * hu + rho;
+    const double s_vlo = cv + b.gy_lo - 0.5 * hv - rho, s_vhi = cv + b.gy_hi + 0.5 * hv + rho;
+    // The neighbour's cells live in the frame of its own heading: rotated by -delta from the
+    // source frame, delta = d * dtheta.
     const int kn = (((c.k + b.d) % p_.heading_bins) + p_.heading_bins) % p_.heading_bins;
+    const double delta = b.d * dtheta_;
+    const double dc = std::cos(delta), ds = std::sin(delta);
+    // S's corners in the neighbour frame: (u', v') = Rot(-delta) (u, v).
+    double ulo = std::numeric_limits<double>::infinity(), uhi = -ulo, vlo = ulo, vhi = -ulo;
+    for (int corner = 0; corner < 4; ++corner) {
+      const double u = (corner & 1) ? s_uhi : s_ulo, v = (corner & 2) ? s_vhi : s_vlo;
+      const double un = dc * u + ds * v, vn = -ds * u + dc * v;
+      ulo = std::min(ulo, un);
+      uhi = std::max(uhi, un);
+      vlo = std::min(vlo, vn);
+      vhi = std::max(vhi, vn);
+    }
+    const int i0 = static_cast<int>(std::floor(ulo / hu)), i1 = static_cast<int>(std::floor(uhi / hu));
+    const int j0 = static_cast<int>(std::floor(vlo / hv)), j1 = static_cast<int>(std::floor(vhi / hv));
+    // Separating axes of S (the source frame): a neighbour cell's half extents there.
+    const double ru = 0.5 * hu * std::abs(dc) + 0.5 * hv * std::abs(ds);
+    const double rv = 0.5 * hu * std::abs(ds) + 0.5 * hv * std::abs(dc);
     for (int j = j0; j <= j1; ++j) {
-      const double dy = o.y + (j + 0.5) * h - ccy;
+      const double vn = (j + 0.5) * hv;
       for (int i = i0; i <= i1; ++i) {
-        const double dx = o.x + (i + 0.5) * h - ccx;
-        const double ux = cs * dx + sn * dy, uy = -sn * dx + cs * dy;
-        if (ux < ux_lo || ux > ux_hi || uy < uy_lo || uy > uy_hi) continue;
+        const double un = (i + 0.5) * hu;
+        // Back to the source frame: (u, v) = Rot(delta) (u', v').
+        const double u = dc * un - ds * vn, v = ds * un + dc * vn;
+        if (u < s_ulo - ru || u > s_uhi + ru || v < s_vlo - rv || v > s_vhi + rv) continue;
         out->push_back({i, j, kn});
       }
     }

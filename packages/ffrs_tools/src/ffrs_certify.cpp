@@ -62,7 +62,8 @@ int main(int argc, char** argv) {
   app.add_option("--problem", problem_path, "problem.yaml (bench README format)")->required();
   app.add_option("--run", run_dir, "output folder of an ffrs_bench run (its summary.csv)")
       ->required();
-  app.add_option("--cell", cp.cell, "position cell of the abstraction [m]");
+  app.add_option("--cell", cp.cell, "position cell along the heading [m]");
+  app.add_option("--cell-across", cp.cell_across, "position cell across the heading [m] (0: --cell)");
   app.add_option("--heading-bins", cp.heading_bins, "heading cells over 2 pi");
   std::vector<double> steps{2.0, 3.0};
   app.add_option("--step", steps,
@@ -160,8 +161,10 @@ int main(int argc, char** argv) {
     if (!ok) std::cout << q.id << ": " << verdict << " (" << reason << ", " << ms << " ms)\n";
   }
   const int n = solved + failed;
-  std::printf("abstraction: cell %.3f m, %d heading cells, erosion %.3f m, steps [m]:", cp.cell,
-              cp.heading_bins, cert.erosion());
+  std::printf("abstraction: cells %.3f m along x %.3f m across, %d heading cells, side erosion "
+              "%.3f m, steps [m]:",
+              cp.cell, cp.cell_across > 0 ? cp.cell_across : cp.cell, cp.heading_bins,
+              cert.erosion());
   for (double st : steps) std::printf(" %.2f", st);
   std::printf("\n");
   std::printf("queries %d: solved %d, failed %d, of which proven infeasible %d\n", n, solved,

@@ -14,8 +14,9 @@
  * Sample any such path every `step` of arc length, from the start (the last piece, shorter than
  * a step, ends at the goal) or back from the goal (the first piece is the short one). Then
  *  - every sample is collision-free, so the footprint eroded by the cell's worst displacement
- *    (h / sqrt(2) + dtheta / 2 * R, R the footprint's circumradius) is free at the centre of the
- *    sample's cell: cells that fail this test hold no collision-free pose at all;
+ *    (half the cell, plus dtheta / 2 times the footprint's circumradius) is free at the centre of the
+ *    sample's cell: cells that fail this test hold no collision-free pose at all (cells are
+ *    aligned with their heading, so they can be long along it and thin across it);
  *  - two consecutive samples lie in cells joined by an edge: the edge set contains every cell
  *    that can hold the end of a path of length `step` started anywhere in the cell. For an end
  *    heading psi in a heading cell, every heading profile lies between the envelopes
@@ -44,7 +45,8 @@ namespace ffrs {
 
 /// @brief Resolution and budget of the abstraction.
 struct CertificateParams {
-  double cell = 0.05;             ///< [m] edge of a position cell (footprint centre)
+  double cell = 0.05;             ///< [m] position cell along the cell's heading
+  double cell_across = 0.0;       ///< [m] position cell across it (0: same as `cell`)
   int heading_bins = 360;         ///< heading cells over 2 pi
   double step = 2.0;              ///< [m] sample spacing, kappa_max * step <= pi / 2
   std::size_t max_cells = 4'000'000;  ///< flood budget per direction (cells visited)
@@ -65,13 +67,14 @@ struct CertificateResult {
   std::string reason;     ///< human-readable: which side is enclosed, or why no proof
 };
 
-/// @brief One cell of the abstraction: position cell (ix, iy) of the footprint centre and
-/// heading cell k (centred on k * 2 pi / heading_bins).
+/// @brief One cell of the abstraction: heading cell k (centred on theta_k = k * 2 pi /
+/// heading_bins) and position cell (iu, iv) of the footprint centre in the frame of theta_k
+/// (iu along it, iv across it, from the map origin).
 struct CertificateCell {
-  int ix = 0;
-  int iy = 0;
+  int iu = 0;
+  int iv = 0;
   int k = 0;
-  bool operator==(const CertificateCell& o) const { return ix == o.ix && iy == o.iy && k == o.k; }
+  bool operator==(const CertificateCell& o) const { return iu == o.iu && iv == o.iv && k == o.k; }
 };
 
 /// @brief The abstraction of one map and robot; not thread-safe (one per thread).
@@ -101,7 +104,8 @@ class ReachabilityCertifier {
   /// pose of `c` along a forward path of length exactly `step` (tighter: the end's lateral
   /// offset is bounded for each end heading). Appends to `out`.
   void step_neighbours(const CertificateCell& c, int dir, std::vector<CertificateCell>* out) const;
-  /// @brief Erosion of the footprint used by possibly_free() [m].
+  /// @brief Erosion of the footprint's sides used by possibly_free() [m] (its ends: a little
+  /// more, half the along-cell instead of half the across-cell).
   double erosion() const { return erosion_; }
 
  private:
@@ -116,6 +120,7 @@ class ReachabilityCertifier {
   void expand(const CertificateCell& c, const std::vector<OffsetBox>& boxes,
               std::vector<CertificateCell>* out) const;
   std::uint64_t key(const CertificateCell& c) const;
+  Point2 centre(const CertificateCell& c) const;  ///< map-frame footprint centre [m]
   /// `end`'s cell and the possibly-free cells of poses that reach it (dir = -1) or are reached
   /// from it (dir = +1) within one step.
   std::vector<CertificateCell> one_step_cells(const CertificateCell& end, int dir) const;
@@ -123,9 +128,8 @@ class ReachabilityCertifier {
   std::shared_ptr<const MapContext> map_;
   RobotModel robot_;
   CertificateParams p_;
-  double erosion_ = 0.0;
+  double erosion_ = 0.0, erosion_along_ = 0.0;
   double dtheta_ = 0.0;
-  int nx_ = 0, ny_ = 0;
   std::unique_ptr<CollisionChecker> eroded_;
   std::vector<OffsetBox> step_fwd_, step_bwd_;
 };

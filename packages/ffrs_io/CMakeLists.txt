@@ -80,6 +80,7 @@ if(BUILD_TESTING)
   include(GoogleTest)
   add_executable(ffrs_io_tests
     test/test_csv_io.cpp
+    test/test_default_map_planning.cpp
     test/test_map_io.cpp
     test/test_problem_io.cpp
     test/test_svg_plot.cpp
@@ -90,6 +91,7 @@ if(BUILD_TESTING)
     FFRS_IO_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_tmp"
     FFRS_IO_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/profiles"
     FFRS_IO_BENCH_MAP="/work/shared/bench/public-petrochem/field.yaml"
+    FFRS_IO_DEFAULT_MAP="${CMAKE_CURRENT_SOURCE_DIR}/../../config/maps/petrochem.yaml"
   )
   target_link_libraries(ffrs_io_tests PRIVATE ffrs_io::ffrs_io GTest::gtest_main ffrs_io_warnings)
   gtest_discover_tests(ffrs_io_tests)

@@ -87,6 +87,9 @@ bool validate(const PlannerParams& p, std::string* error) {
     return fail("tight_kappa_margin must be in [0, kappa_margin]");
   if (!(p.final_margin >= p.validation_margin && p.final_margin <= p.tight_margin))
     return fail("final_margin must be in [validation_margin, tight_margin] m");
+  if (!(p.enclosure_erosion >= 0.0 &&
+        p.enclosure_erosion < 0.25 * std::min(p.robot.footprint.width, p.robot.footprint.length)))
+    return fail("enclosure_erosion must be in [0, a quarter of the footprint's width) m");
   if (!(p.normal_share > 0 && p.normal_share <= 1)) return fail("normal_share must be in (0, 1]");
   if (!(p.tight_step > 0 && p.tight_step <= 20)) return fail("tight_step must be in (0, 20] m");
   if (!(p.max_heading_error > 0 && p.max_heading_error <= kPi)) return fail("max_heading_error must be in (0, pi] rad");
@@ -141,14 +144,21 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
     // final, and it costs only the retries that need many expansions.
     if (tp.enclosure_recheck_after == 0) tp.enclosure_recheck_after = 5000;
     const double ktight = (1.0 - params_.tight_kappa_margin) * kmax;
+    Footprint eroded = params_.robot.footprint;
+    eroded.length -= 2.0 * params_.enclosure_erosion;
+    eroded.width -= 2.0 * params_.enclosure_erosion;
+    eroded.rear_overhang -= params_.enclosure_erosion;
+    const auto enclosure_checker = std::make_shared<CollisionChecker>(map_, eroded, 0.0);
     auto make = [&](double margin, const SearchParams& sp,
                     std::shared_ptr<const CollisionChecker>* checker) {
       *checker = std::make_shared<CollisionChecker>(map_, params_.robot.footprint, margin);
       auto s = std::make_unique<HybridAStar>(map_, *checker, sp, ktight, check_step_for(margin),
                                              heuristic);
-      // A retry's verdict "goal enclosed" must hold for every path validation would accept:
-      // exact footprint (validation margin), the robot's own maximum curvature.
-      s->set_enclosure_model(validation_checker_, kmax, 0.05);
+      // A retry's verdict "goal enclosed" must hold for every path validation would accept: the
+      // robot's own maximum curvature, and a footprint eroded by `enclosure_erosion`, because
+      // the check keeps one pose per bin and can miss a passage the exact footprint clears by
+      // centimetres (public-petrochem query 47: 0.08 m along a wall at R = 5.05 m).
+      s->set_enclosure_model(enclosure_checker, kmax, 0.05);
       return s;
     };
     // The backward reachability runs on the search bins, whose representatives can miss a
@@ -161,6 +171,7 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
       // prove anything: only the larger recheck can add a verdict.
       tp.enclosure_check_after = 0;
       final_search_ = make(params_.final_margin, tp, &final_checker_);
+
     }
   }
   SmootherParams sp = params_.smoother;

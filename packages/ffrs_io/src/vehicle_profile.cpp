@@ -56,6 +56,7 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"normal_share", number(&p.normal_share)},
              {"final_retry", boolean(&p.final_retry)},
              {"final_margin", number(&p.final_margin)},
+             {"enclosure_erosion", number(&p.enclosure_erosion)},
              {"tight_margin", number(&p.tight_margin)},
              {"tight_step", number(&p.tight_step)},
              {"tight_kappa_margin", number(&p.tight_kappa_margin)},

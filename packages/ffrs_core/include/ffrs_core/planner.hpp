@@ -61,6 +61,9 @@ struct PlannerParams {
   /// already proved the goal or start enclosed.
   bool final_retry = true;
   double final_margin = 0.03;  ///< [m]
+  /// The retries' enclosure checks use the footprint eroded by this much on every side [m], so
+  /// that their one-pose-per-bin verdict "enclosed" does not miss centimetre passages.
+  double enclosure_erosion = 0.05;
   /// Time shares of the searches: the normal search may run for `normal_share` of the budget,
   /// the tight retry for normal_share * (1 - normal_share), the last one gets whatever is left
   /// (a passage blocked only by the margin would otherwise let the normal search flood the map

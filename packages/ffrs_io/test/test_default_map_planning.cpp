@@ -1,0 +1,45 @@
+// Planner regressions on the default map shipped in the repository (config/maps/petrochem.yaml,
+// the map of public-petrochem).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "ffrs_core/path_metrics.hpp"
+#include "ffrs_core/planner.hpp"
+#include "ffrs_io/map_io.hpp"
+
+namespace ffrs::io {
+namespace {
+
+double deg(double d) { return d * kPi / 180.0; }
+
+TEST(DefaultMapPlanning, GoalReachableOnlyAlongAWallIsNotCalledEnclosed) {
+  // public-petrochem query 47: the goal, heading -33 deg, 3.4 m from the site's west wall, can
+  // only be entered down along the wall, 0.07 m from it, then a left turn at the retries'
+  // largest radius (5.05 m). The retries' one-pose-per-bin enclosure check with the exact
+  // footprint missed that lane and called the goal enclosed; with the footprint eroded by
+  // enclosure_erosion it does not, and the final retry finds the path.
+  std::string err;
+  auto map = load_map_yaml(FFRS_IO_DEFAULT_MAP, &err);
+  ASSERT_TRUE(map) << err;
+  auto ctx = std::make_shared<const MapContext>(std::move(*map));
+  const Pose2D s{151.3522, 85.4987, deg(-176.71399230120855)};
+  const Pose2D g{5.3772, 63.1972, deg(-32.89069952526442)};
+  PlannerParams p;
+  p.search.time_budget = 30.0;  // the verdict matters here, not the time (sanitizer builds)
+  const PlanResult ok = Planner(ctx, p).plan(s, g);
+  ASSERT_EQ(ok.status, PlanStatus::kOk) << ok.reason;
+  const PathEvaluation e = evaluate_path(ctx->grid, p.robot.footprint, 0.2, ok.path, s, g);
+  EXPECT_FALSE(e.erroneous);
+  EXPECT_FALSE(e.collision);
+  EXPECT_FALSE(e.reverse);
+  p.enclosure_erosion = 0.0;
+  const PlanResult before = Planner(ctx, p).plan(s, g);
+  EXPECT_NE(before.status, PlanStatus::kOk);
+  EXPECT_NE(before.reason.find("enclosed"), std::string::npos) << before.reason;
+}
+
+}  // namespace
+}  // namespace ffrs::io

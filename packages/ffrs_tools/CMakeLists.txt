@@ -42,6 +42,7 @@ if(BUILD_TESTING)
   add_test(NAME ffrs_tools_cli
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_cli.py
       --plan $<TARGET_FILE:ffrs_plan> --bench $<TARGET_FILE:ffrs_bench>
+      --certify $<TARGET_FILE:ffrs_certify>
       --map ${FFRS_REPO_CONFIG}/maps/petrochem.yaml --data ${FFRS_TEST_DATA}
       --work ${CMAKE_CURRENT_BINARY_DIR}/cli_test --profiles ${FFRS_REPO_CONFIG}/profiles)
   set_tests_properties(ffrs_tools_cli PROPERTIES TIMEOUT 300)

@@ -2,6 +2,7 @@
 // sound lower bounds on the length of the ones it solved (ffrs_core/reachability_certificate.hpp).
 // It reads the run's summary.csv (ffrs_bench --out DIR) and writes certificate.csv next to it.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -62,9 +63,10 @@ int main(int argc, char** argv) {
   app.add_option("--problem", problem_path, "problem.yaml (bench README format)")->required();
   app.add_option("--run", run_dir, "output folder of an ffrs_bench run (its summary.csv)")
       ->required();
-  app.add_option("--cell", cp.cell, "position cell along the heading [m]");
-  app.add_option("--cell-across", cp.cell_across, "position cell across the heading [m] (0: --cell)");
-  app.add_option("--heading-bins", cp.heading_bins, "heading cells over 2 pi");
+  std::vector<std::string> tiers{"0.05,0.05,360", "0.1,0.02,720"};
+  app.add_option("--cells", tiers,
+                 "abstractions to try in turn, each 'along,across,heading_bins': position cells "
+                 "along and across the heading [m] and heading cells over 2 pi");
   std::vector<double> steps{2.0, 3.0};
   app.add_option("--step", steps,
                  "sample spacings [m] to try in turn (each a separate sound abstraction)");
@@ -93,10 +95,22 @@ int main(int argc, char** argv) {
   }
   auto ctx = std::make_shared<const ffrs::MapContext>(std::move(*grid));
   std::vector<std::unique_ptr<ffrs::ReachabilityCertifier>> certs;
-  for (double st : steps) {
+  std::vector<std::string> labels;
+  for (const std::string& t : tiers) {
     ffrs::CertificateParams c = cp;
-    c.step = st;
-    certs.push_back(std::make_unique<ffrs::ReachabilityCertifier>(ctx, problem->robot, c));
+    if (std::sscanf(t.c_str(), "%lf,%lf,%d", &c.cell, &c.cell_across, &c.heading_bins) != 3 ||
+        !(c.cell > 0) || !(c.cell_across > 0) || c.heading_bins < 8) {
+      std::cerr << "ffrs_certify: --cells wants along,across,heading_bins, got '" << t << "'\n";
+      return 2;
+    }
+    for (double st : steps) {
+      c.step = st;
+      certs.push_back(std::make_unique<ffrs::ReachabilityCertifier>(ctx, problem->robot, c));
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "cells %.3gx%.3g m, %d headings, step %.3g m", c.cell,
+                    c.cell_across, c.heading_bins, st);
+      labels.push_back(buf);
+    }
   }
   ffrs::ReachabilityCertifier& cert = *certs.front();
   const double radius = 1.0 / problem->robot.kappa_max;
@@ -122,7 +136,7 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < certs.size(); ++i) {
         r = certs[i]->certify(q.start, q.goal);
         if (r.verdict != ffrs::CertificateVerdict::kNotProven) {
-          r.reason += " (step " + std::to_string(steps[i]).substr(0, 4) + " m)";
+          r.reason += " (" + labels[i] + ")";
           break;
         }
       }
@@ -161,11 +175,8 @@ int main(int argc, char** argv) {
     if (!ok) std::cout << q.id << ": " << verdict << " (" << reason << ", " << ms << " ms)\n";
   }
   const int n = solved + failed;
-  std::printf("abstraction: cells %.3f m along x %.3f m across, %d heading cells, side erosion "
-              "%.3f m, steps [m]:",
-              cp.cell, cp.cell_across > 0 ? cp.cell_across : cp.cell, cp.heading_bins,
-              cert.erosion());
-  for (double st : steps) std::printf(" %.2f", st);
+  std::printf("abstractions tried in turn:");
+  for (const std::string& l : labels) std::printf(" [%s]", l.c_str());
   std::printf("\n");
   std::printf("queries %d: solved %d, failed %d, of which proven infeasible %d\n", n, solved,
               failed, proven);

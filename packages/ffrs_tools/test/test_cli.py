@@ -53,6 +53,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--plan", required=True)
     ap.add_argument("--bench", required=True)
+    ap.add_argument("--certify", required=True)
     ap.add_argument("--map", required=True)
     ap.add_argument("--data", required=True)
     ap.add_argument("--work", required=True)
@@ -120,6 +121,32 @@ def main():
         for s in summary:
             if s["status"] != "ok":
                 check(s["reason"].strip() != "", f"query {s['id']} failed without a reason")
+
+    # 3b. ffrs_certify on that run: a verdict for every failure, and with --lower-bounds a bound
+    # for every solved query that never exceeds the path's length (coarse cells: fast).
+    rc, log = run([a.certify, "--problem", os.path.join(a.data, "problem.yaml"), "--run", bout,
+                   "--cells", "0.2,0.2,72", "--step", "2", "--time-budget", "2",
+                   "--lower-bounds"])
+    check(rc == 0, f"ffrs_certify failed: {log}")
+    check("feasible at most" in log, f"ffrs_certify printed no summary: {log}")
+    if rc == 0:
+        with open(os.path.join(bout, "certificate.csv")) as f:
+            cert = list(csv.DictReader(f))
+        check(len(cert) == 30, f"certificate.csv has {len(cert)} rows, not 30")
+        for c in cert:
+            if c["run_status"] != "ok":
+                check(c["verdict"] in ("unreachable", "not_proven"), f"verdict of {c['id']}")
+            elif c["verdict"] == "bounded":
+                check(float(c["lower_bound_m"]) <= float(c["length_m"]) + 1e-6,
+                      f"bound above the path for {c['id']}: {c}")
+            else:
+                check(c["verdict"] == "-", f"solved query {c['id']} got verdict {c['verdict']}")
+    rc, log = run([a.certify, "--problem", os.path.join(a.data, "problem.yaml"), "--run",
+                   "/nonexistent"])
+    check(rc == 2 and "summary.csv" in log, f"missing run not reported: {log}")
+    rc, log = run([a.certify, "--problem", os.path.join(a.data, "problem.yaml"), "--run", bout,
+                   "--cells", "0.1,x,9"])
+    check(rc == 2 and "--cells" in log, f"bad --cells not reported: {log}")
 
     # 4. Vehicle profiles: the haul truck (9 m radius) plans the default query within its own
     # curvature limit; the bench tool accepts a profile; a broken profile names the key.

@@ -125,7 +125,11 @@ CertificateCell ReachabilityCertifier::cell_of(const Pose2D& pose) const {
 
 bool ReachabilityCertifier::possibly_free(const CertificateCell& c) const {
   const Point2 m = centre(c);
-  if (!map_->grid.contains(m.x, m.y)) return false;  // the footprint would leave the map
+  // A centre off the map: every pose of the cell has its centre within half a cell diagonal of
+  // the map's edge, so a footprint at least that wide to each side leaves the map.
+  if (!map_->grid.contains(m.x, m.y) &&
+      0.5 * std::hypot(p_.cell, p_.cell_across) < 0.5 * robot_.footprint.width)
+    return false;
   if (!eroded_) return true;  // footprint smaller than the cells: no test possible
   const double th = c.k * dtheta_;
   const double cs = std::cos(th), sn = std::sin(th);

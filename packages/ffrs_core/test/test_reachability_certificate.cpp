@@ -46,9 +46,14 @@ CertificateParams coarse() {
 
 TEST(ReachabilityCertificate, StepNeighboursHoldTheEndOfEveryPathOfOneStep) {
   auto ctx = test::make_context(test::make_grid(40, 40, 1.0));
-  for (double step : {0.5, 1.0, 2.0}) {
+  for (double step : {0.5, 1.0, 2.0, 3.0}) {
     CertificateParams cp;
     cp.step = step;
+    if (step >= 2.0) {  // also the thin heading-aligned cells of ffrs_certify's second tier
+      cp.cell = 0.1;
+      cp.cell_across = 0.02;
+      cp.heading_bins = 720;
+    }
     ReachabilityCertifier cert(ctx, robot(), cp);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> pos(15.0, 25.0), yaw(-kPi, kPi);
@@ -97,11 +102,16 @@ TEST(ReachabilityCertificate, NoFreePoseLiesInACellCalledBlocked) {
     blocks.push_back({i, i, j, j});
   }
   auto ctx = test::make_context(test::make_grid(40, 40, 1.0, blocks));
-  ReachabilityCertifier cert(ctx, robot(), CertificateParams{});
+  CertificateParams thin;
+  thin.cell = 0.1;
+  thin.cell_across = 0.02;
+  thin.heading_bins = 720;
+  ReachabilityCertifier square(ctx, robot(), CertificateParams{}), aligned(ctx, robot(), thin);
   CollisionChecker exact(ctx, robot().footprint, 0.0);
   std::uniform_real_distribution<double> pos(0.0, 40.0), yaw(-kPi, kPi);
   int free = 0, rejected = 0;
-  for (int trial = 0; trial < 20000; ++trial) {
+  for (int trial = 0; trial < 40000; ++trial) {
+    const ReachabilityCertifier& cert = trial % 2 ? square : aligned;
     const Pose2D q{pos(rng), pos(rng), yaw(rng)};
     const bool ok = exact.pose_free(q);
     const bool maybe = cert.possibly_free(cert.cell_of(q));

@@ -89,7 +89,7 @@ bool validate(const PlannerParams& p, std::string* error) {
     return fail("final_margin must be in [validation_margin, tight_margin] m");
   if (!(p.enclosure_erosion >= 0.0 &&
         p.enclosure_erosion < 0.25 * std::min(p.robot.footprint.width, p.robot.footprint.length)))
-    return fail("enclosure_erosion must be in [0, a quarter of the footprint's width) m");
+    return fail("enclosure_erosion must be in [0, a quarter of the footprint's shorter side) m");
   if (!(p.normal_share > 0 && p.normal_share <= 1)) return fail("normal_share must be in (0, 1]");
   if (!(p.tight_step > 0 && p.tight_step <= 20)) return fail("tight_step must be in (0, 20] m");
   if (!(p.max_heading_error > 0 && p.max_heading_error <= kPi)) return fail("max_heading_error must be in (0, pi] rad");
@@ -154,10 +154,10 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
       *checker = std::make_shared<CollisionChecker>(map_, params_.robot.footprint, margin);
       auto s = std::make_unique<HybridAStar>(map_, *checker, sp, ktight, check_step_for(margin),
                                              heuristic);
-      // A retry's verdict "goal enclosed" must hold for every path validation would accept: the
-      // robot's own maximum curvature, and a footprint eroded by `enclosure_erosion`, because
-      // the check keeps one pose per bin and can miss a passage the exact footprint clears by
-      // centimetres (public-petrochem query 47: 0.08 m along a wall at R = 5.05 m).
+      // A retry's verdict "goal enclosed" should hold for every path validation would accept:
+      // the robot's own maximum curvature, and a footprint eroded by `enclosure_erosion`,
+      // because the check keeps one pose per bin and can miss a passage the exact footprint
+      // clears by centimetres (public-petrochem query 47: 0.07 m along a wall at R = 5.05 m).
       s->set_enclosure_model(enclosure_checker, kmax, 0.05);
       return s;
     };
@@ -301,7 +301,8 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
     const bool retry = sr.status == SearchStatus::kNoPath ||
                        sr.status == SearchStatus::kTimeout ||
                        sr.status == SearchStatus::kExpansionLimit;
-    // An enclosure proof of a retry holds for the exact footprint: no later retry can do better.
+    // A retry's enclosure verdict used the eroded footprint, looser than any later retry's
+    // margin: the final retry would only repeat it.
     if (!retry || (stage == 2 && sr.enclosure_proof) || clock::now() >= deadline) break;
     std::vector<ArcSegment> retry_segs;
     SearchResult tr = run_search(stage, start, goal, stage_deadline(stage), cancel, &retry_segs);

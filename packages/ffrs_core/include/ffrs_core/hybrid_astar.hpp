@@ -79,7 +79,7 @@ struct SearchResult {
   std::size_t expansions = 0;
   std::size_t heuristic_cells = 0;  ///< cells settled by the 2-D heuristic
   std::size_t backward_bins = 0;    ///< bins settled by the backward reachability search
-  bool enclosure_proof = false;     ///< kNoPath proved by the enclosure check (its model)
+  bool enclosure_proof = false;     ///< kNoPath from the enclosure check (binned, its model)
   int stage = 0;                    ///< set by the planner: 0 normal, 1 tight, 2 final retry
   int dubins_shots = 0;
 };

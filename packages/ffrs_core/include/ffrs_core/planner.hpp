@@ -57,8 +57,9 @@ struct PlannerParams {
   bool tight_retry = true;
   /// When the tight retry fails too, a last retry with margin `final_margin` (close to the
   /// validation margin; same primitives as the tight retry): for goals and passages that leave
-  /// the robot only centimetres. Skipped when the tight retry's enclosure check (exact footprint)
-  /// already proved the goal or start enclosed.
+  /// the robot only centimetres. Skipped when the tight retry's enclosure check (footprint
+  /// eroded by `enclosure_erosion`) found the goal or start enclosed: a binned verdict, strong
+  /// evidence but no proof (proofs: reachability_certificate.hpp).
   bool final_retry = true;
   double final_margin = 0.03;  ///< [m]
   /// The retries' enclosure checks use the footprint eroded by this much on every side [m], so

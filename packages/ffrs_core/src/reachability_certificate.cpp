@@ -7,10 +7,8 @@
 
 namespace ffrs {
 
-namespace {
-
 /// Open-addressing map from cell keys to a small state; keys are never erased.
-class CellTable {
+class ReachabilityCertifier::CellTable {
  public:
   static constexpr std::uint8_t kAbsent = 0;
   CellTable() { reset(1u << 16); }
@@ -57,6 +55,8 @@ class CellTable {
   std::size_t size_ = 0;
 };
 
+namespace {
+
 constexpr std::uint8_t kVisited = 1;  // possibly free, reached by the flood
 constexpr std::uint8_t kBlocked = 2;  // no collision-free pose in the cell
 
@@ -94,6 +94,12 @@ ReachabilityCertifier::ReachabilityCertifier(std::shared_ptr<const MapContext> m
     step_fwd_ = make_boxes(+1, p_.step, p_.step, true);
     step_bwd_ = make_boxes(-1, p_.step, p_.step, true);
   }
+}
+
+std::chrono::steady_clock::time_point ReachabilityCertifier::deadline_from_now() const {
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+             std::chrono::duration<double>(p_.time_budget_s));
 }
 
 std::uint64_t ReachabilityCertifier::key(const CertificateCell& c) const {
@@ -285,6 +291,31 @@ std::vector<CertificateCell> ReachabilityCertifier::one_step_cells(const Certifi
   return out;
 }
 
+ReachabilityCertifier::CellTable ReachabilityCertifier::table_of(const std::vector<CertificateCell>& cells) const {
+  CellTable t;
+  for (const CertificateCell& c : cells) t.put(key(c), kVisited);
+  return t;
+}
+
+bool ReachabilityCertifier::grow(Flood* f, const CertificateCell& c, int dir,
+                                 const CellTable& stop, std::vector<CertificateCell>* fresh) const {
+  f->scratch.clear();
+  step_neighbours(c, dir, &f->scratch);
+  for (const CertificateCell& n : f->scratch) {
+    const std::uint64_t k = key(n);
+    if (stop.get(k) == kVisited) return true;
+    const std::uint8_t st = f->table.get(k);
+    if (st == kVisited || st == kBlocked) continue;
+    if (!possibly_free(n)) {
+      f->table.put(k, kBlocked);
+      continue;
+    }
+    f->table.put(k, kVisited);
+    fresh->push_back(n);
+  }
+  return false;
+}
+
 CertificateResult ReachabilityCertifier::certify(const Pose2D& start, const Pose2D& goal) {
   CertificateResult res;
   if (!is_finite(start) || !is_finite(goal) || step_fwd_.empty()) {
@@ -293,9 +324,7 @@ CertificateResult ReachabilityCertifier::certify(const Pose2D& start, const Pose
     return res;
   }
   const CertificateCell cs = cell_of(start), cg = cell_of(goal);
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(p_.time_budget_s));
+  const auto deadline = deadline_from_now();
   if (!possibly_free(cs) || !possibly_free(cg)) {
     res.verdict = CertificateVerdict::kUnreachable;
     res.reason =
@@ -306,9 +335,8 @@ CertificateResult ReachabilityCertifier::certify(const Pose2D& start, const Pose
   // last sample lies in a cell of `near_goal` (it reaches the goal within one step); sampled
   // every step back from the goal, its first sample lies in a cell of `near_start`. Each flood
   // grows from its own end with exact-length steps and meets the other end's set.
-  CellTable near_goal, near_start;
-  for (const CertificateCell& c : one_step_cells(cg, -1)) near_goal.put(key(c), kVisited);
-  for (const CertificateCell& c : one_step_cells(cs, +1)) near_start.put(key(c), kVisited);
+  const CellTable near_goal = table_of(one_step_cells(cg, -1));
+  const CellTable near_start = table_of(one_step_cells(cs, +1));
   if (near_goal.get(key(cs)) == kVisited || near_start.get(key(cg)) == kVisited) {
     res.reason = "no proof: the start is within one step of the goal";
     return res;
@@ -344,23 +372,9 @@ CertificateResult ReachabilityCertifier::certify(const Pose2D& start, const Pose
       const int dir = side == 0 ? -1 : +1;
       for (std::size_t n_exp = 0; n_exp < kBatch && head[side] < f.queue.size() && !met[side];
            ++n_exp) {
-        f.scratch.clear();
-        step_neighbours(f.queue[head[side]++], dir, &f.scratch);
-        for (const CertificateCell& n : f.scratch) {
-          const std::uint64_t k = key(n);
-          if (other[side]->get(k) == kVisited) {
-            met[side] = true;
-            break;
-          }
-          const std::uint8_t st = f.table.get(k);
-          if (st == kVisited || st == kBlocked) continue;
-          if (!possibly_free(n)) {
-            f.table.put(k, kBlocked);
-            continue;
-          }
-          f.table.put(k, kVisited);
-          f.queue.push_back(n);
-        }
+        // The queue may grow while its element is read: copy the cell first.
+        const CertificateCell c = f.queue[head[side]++];
+        met[side] = grow(&f, c, dir, *other[side], &f.queue);
       }
       if (!met[side] && head[side] == f.queue.size()) {
         // Exhausted without meeting the other end: the proof.
@@ -387,13 +401,10 @@ double ReachabilityCertifier::length_lower_bound(const Pose2D& start, const Pose
   if (!is_finite(start) || !is_finite(goal) || step_fwd_.empty()) return -1.0;
   const CertificateCell cs = cell_of(start), cg = cell_of(goal);
   if (!possibly_free(cs) || !possibly_free(cg)) return std::numeric_limits<double>::infinity();
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(p_.time_budget_s));
+  const auto deadline = deadline_from_now();
   // L = m step + r: the m-th sample lies in `last`, and m is at least the first breadth-first
   // layer that meets `last`.
-  CellTable last;
-  for (const CertificateCell& c : one_step_cells(cg, -1)) last.put(key(c), kVisited);
+  const CellTable last = table_of(one_step_cells(cg, -1));
   if (last.get(key(cs)) == kVisited) return 0.0;
   Flood fl;
   fl.table.put(key(cs), kVisited);
@@ -402,20 +413,7 @@ double ReachabilityCertifier::length_lower_bound(const Pose2D& start, const Pose
     next.clear();
     for (std::size_t i = 0; i < layer.size(); ++i) {
       if ((i & 255) == 0 && std::chrono::steady_clock::now() > deadline) return -1.0;
-      fl.scratch.clear();
-      step_neighbours(layer[i], +1, &fl.scratch);
-      for (const CertificateCell& n : fl.scratch) {
-        const std::uint64_t k = key(n);
-        if (last.get(k) == kVisited) return m * p_.step;
-        const std::uint8_t s = fl.table.get(k);
-        if (s == kVisited || s == kBlocked) continue;
-        if (!possibly_free(n)) {
-          fl.table.put(k, kBlocked);
-          continue;
-        }
-        fl.table.put(k, kVisited);
-        next.push_back(n);
-      }
+      if (grow(&fl, layer[i], +1, last, &next)) return m * p_.step;
     }
     if (next.empty()) return std::numeric_limits<double>::infinity();
     if (fl.table.size() > 4 * p_.max_cells) return -1.0;

@@ -73,18 +73,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"on", "off", "auto"}));
   CLI11_PARSE(app, argc, argv);
 
+  auto loaded = ffrs::tools::load_problem_and_map(problem_path, "ffrs_bench");
+  if (!loaded) return 2;
+  const ffrs::io::Problem* problem = &loaded->problem;
+  const std::shared_ptr<const ffrs::MapContext> ctx = loaded->map;
   std::string err;
-  auto problem = ffrs::io::load_problem(problem_path, &err);
-  if (!problem) {
-    std::cerr << "ffrs_bench: " << err << "\n";
-    return 2;
-  }
-  auto grid = ffrs::io::load_map_yaml(problem->map_yaml, &err);
-  if (!grid) {
-    std::cerr << "ffrs_bench: " << err << "\n";
-    return 2;
-  }
-  auto ctx = std::make_shared<const ffrs::MapContext>(std::move(*grid));
   ffrs::PlannerParams params;
   params.robot = problem->robot;
   if (!profile_path.empty()) {

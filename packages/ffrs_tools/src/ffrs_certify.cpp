@@ -16,6 +16,7 @@
 #include "ffrs_core/reachability_certificate.hpp"
 #include "ffrs_io/map_io.hpp"
 #include "ffrs_io/problem_io.hpp"
+#include "tool_common.hpp"
 
 namespace {
 
@@ -77,23 +78,16 @@ int main(int argc, char** argv) {
   app.add_option("--ids", only, "only these query ids");
   CLI11_PARSE(app, argc, argv);
 
+  auto loaded = ffrs::tools::load_problem_and_map(problem_path, "ffrs_certify");
+  if (!loaded) return 2;
+  const ffrs::io::Problem* problem = &loaded->problem;
+  const std::shared_ptr<const ffrs::MapContext> ctx = loaded->map;
   std::string err;
-  auto problem = ffrs::io::load_problem(problem_path, &err);
-  if (!problem) {
-    std::cerr << "ffrs_certify: " << err << "\n";
-    return 2;
-  }
-  auto grid = ffrs::io::load_map_yaml(problem->map_yaml, &err);
-  if (!grid) {
-    std::cerr << "ffrs_certify: " << err << "\n";
-    return 2;
-  }
   std::map<int, std::pair<std::string, double>> summary;
   if (!read_summary(run_dir + "/summary.csv", &summary, &err)) {
     std::cerr << "ffrs_certify: " << err << "\n";
     return 2;
   }
-  auto ctx = std::make_shared<const ffrs::MapContext>(std::move(*grid));
   std::vector<std::unique_ptr<ffrs::ReachabilityCertifier>> certs;
   std::vector<std::string> labels;
   for (const std::string& t : tiers) {

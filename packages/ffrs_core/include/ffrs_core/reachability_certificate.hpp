@@ -109,6 +109,7 @@ class ReachabilityCertifier {
   double erosion() const { return erosion_; }
 
  private:
+  class CellTable;
   struct Flood;
   /// Offsets g of a neighbour's footprint centre in the pose's frame, for neighbour heading
   /// cell k + d: a box [gx_lo, gx_hi] x [gy_lo, gy_hi] [m], |g| <= g_max.
@@ -120,6 +121,13 @@ class ReachabilityCertifier {
   void expand(const CertificateCell& c, const std::vector<OffsetBox>& boxes,
               std::vector<CertificateCell>* out) const;
   std::uint64_t key(const CertificateCell& c) const;
+  std::chrono::steady_clock::time_point deadline_from_now() const;
+  /// A table holding `cells`.
+  CellTable table_of(const std::vector<CertificateCell>& cells) const;
+  /// Expands `c` one step in `dir`: true as soon as a neighbour lies in `stop`; otherwise
+  /// appends the neighbours first seen and possibly free to `fresh` (marking them in `f`).
+  bool grow(Flood* f, const CertificateCell& c, int dir, const CellTable& stop,
+            std::vector<CertificateCell>* fresh) const;
   Point2 centre(const CertificateCell& c) const;  ///< map-frame footprint centre [m]
   /// `end`'s cell and the possibly-free cells of poses that reach it (dir = -1) or are reached
   /// from it (dir = +1) within one step.

@@ -264,12 +264,25 @@ struct HybridAStar::Impl {
   }
 
   // Shortens a found chain: from each boundary pose P[i] of its segments, the farthest
-  // boundary P[j] (tried at j = m, then halving the distance back to i) whose Dubins path from
-  // P[i] is shorter than the chain between them and collision-free replaces that stretch.
-  // Exact poses are kept at both ends of every replacement, so start and goal stay exact; the
-  // Dubins radius is twice the search's (gentle arcs: the curvature variation stays low); at
-  // most `shortcut_checks` Dubins paths are collision-checked.
-  std::vector<ArcSegment> shortcut(const Pose2D& start, const std::vector<ArcSegment>& segs) {
+  // boundary P[j] (tried at j = m, then halving the distance back to i) joined to P[i] by a
+  // collision-free Dubins path shorter than the chain between them replaces that stretch. The
+  // candidates of a pair, in turn: the shortest Dubins path at `shortcut_gentle_factor` times the
+  // search radius (gentle arcs keep the curvature variation low), then the Dubins paths at the
+  // search radius itself, shortest first. `shortcut_passes` passes run over the chain, each on
+  // the previous one's result. Exact poses are kept at both ends of every replacement, so start
+  // and goal stay exact; at most `shortcut_checks` Dubins paths are collision-checked in all.
+  std::vector<ArcSegment> shortcut(const Pose2D& start, std::vector<ArcSegment> segs) {
+    int checks = 0;
+    for (int pass = 0; pass < p.shortcut_passes && checks < p.shortcut_checks; ++pass) {
+      bool changed = false;
+      segs = shortcut_pass(start, segs, &checks, &changed);
+      if (!changed) break;
+    }
+    return segs;
+  }
+
+  std::vector<ArcSegment> shortcut_pass(const Pose2D& start, const std::vector<ArcSegment>& segs,
+                                        int* checks, bool* changed) {
     const std::size_t m = segs.size();
     if (m < 3) return segs;
     std::vector<Pose2D> pose(m + 1);
@@ -279,20 +292,35 @@ struct HybridAStar::Impl {
       pose[k + 1] = propagate(pose[k], segs[k].kappa, segs[k].length);
       at[k + 1] = at[k] + segs[k].length;
     }
+    // The first free candidate between a and b shorter than `limit` [m], or nullptr.
+    std::array<DubinsPath, 6> cand{};
+    auto join = [&](const Pose2D& a, const Pose2D& b, double limit) -> const DubinsPath* {
+      if (p.shortcut_gentle_factor > 1.0) {
+        cand[0] = dubins_shortest(a, b, p.shortcut_gentle_factor * radius);
+        if (cand[0].valid && cand[0].length() < limit) {
+          ++*checks;
+          if (chain_free(a, cand[0].segments())) return &cand[0];
+        }
+      }
+      const int n = dubins_all(a, b, radius, &cand);
+      for (int k = 0; k < n && cand[k].length() < limit && *checks < p.shortcut_checks; ++k) {
+        ++*checks;
+        if (chain_free(a, cand[k].segments())) return &cand[k];
+      }
+      return nullptr;
+    };
     std::vector<ArcSegment> out;
     out.reserve(m);
-    int checks = 0;
     std::size_t i = 0;
     while (i < m) {
       std::size_t next = i + 1;
-      for (std::size_t j = m; j >= i + 2 && checks < p.shortcut_checks; j = i + (j - i) / 2) {
-        const DubinsPath d = dubins_shortest(pose[i], pose[j], 2.0 * radius);
-        if (!d.valid || d.length() > at[j] - at[i] - 0.05) continue;
-        ++checks;
-        if (!chain_free(pose[i], d.segments())) continue;
-        for (const ArcSegment& sg : d.segments())
+      for (std::size_t j = m; j >= i + 2 && *checks < p.shortcut_checks; j = i + (j - i) / 2) {
+        const DubinsPath* d = join(pose[i], pose[j], at[j] - at[i] - 0.05);
+        if (!d) continue;
+        for (const ArcSegment& sg : d->segments())
           if (sg.length > 1e-9) out.push_back(sg);
         next = j;
+        *changed = true;
         break;
       }
       if (next == i + 1) out.push_back(segs[i]);
@@ -584,7 +612,7 @@ struct HybridAStar::Impl {
             std::reverse(segs.begin(), segs.end());
             for (const ArcSegment& s : shots[k].segments())
               if (s.length > 1e-9) segs.push_back(s);
-            res.segments = p.shortcut ? shortcut(start, segs) : std::move(segs);
+            res.segments = p.shortcut ? shortcut(start, std::move(segs)) : std::move(segs);
             res.length = total_length(res.segments);
             res.status = SearchStatus::kOk;
             res.heuristic_cells = h2d.settled();

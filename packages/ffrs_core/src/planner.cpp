@@ -59,6 +59,10 @@ bool validate(const PlannerParams& p, std::string* error) {
     return fail("search.enclosure_recheck_budget must be in [1, 1e7]");
   if (s.shortcut_checks < 0 || s.shortcut_checks > 100000)
     return fail("search.shortcut_checks must be in [0, 100000]");
+  if (s.shortcut_passes < 1 || s.shortcut_passes > 10)
+    return fail("search.shortcut_passes must be in [1, 10]");
+  if (!(s.shortcut_gentle_factor >= 0 && s.shortcut_gentle_factor <= 10))
+    return fail("search.shortcut_gentle_factor must be in [0, 10]");
   if (s.backward_after < 0) return fail("search.backward_after must be >= 0");
   if (s.backward_budget < 1 || s.backward_budget > 10000000)
     return fail("search.backward_budget must be in [1, 1e7]");

@@ -153,6 +153,52 @@ TEST(HybridAStar, ShortcutsShortenAGreedyPathAndKeepItExactAndFree) {
   for (const auto& q : p) ASSERT_TRUE(a.checker->pose_free(q));
 }
 
+TEST(HybridAStar, ShortcutsUseTheSearchRadiusWhereGentleArcsDoNotFit) {
+  // A turn-back in a pocket 17 m wide: a Dubins path at the search radius joins start and goal
+  // without collision, none at twice that radius does (they swing into the pocket's end wall).
+  // A greedy search with rare shots (weight 3, analytic_every 0.5 m) returns a longer chain;
+  // the shortcut replaces it with the shortest free direct path, because the search radius is
+  // tried after the gentle one.
+  SearchParams sp;
+  sp.analytic_every = 0.5;
+  sp.heuristic_weight = 3.0;
+  sp.max_heuristic_weight = 3.0;
+  SearchParams off = sp;
+  off.shortcut = false;
+  const GridMap g = test::make_grid(40, 40, 1.0, {{17, 39, 0, 39}});
+  Fixture a(g, 0.19, sp), b(g, 0.19, off);
+  const Pose2D s{6, 10, 0}, goal{6, 22, kPi};
+  auto free_word = [&](const DubinsPath& d) {
+    const auto word = d.segments();
+    const Path p = sample_segments(s, {word.begin(), word.end()},
+                                   static_cast<int>(d.length() / 0.05) + 1);
+    for (const auto& q : p)
+      if (!a.checker->pose_free(q)) return false;
+    return true;
+  };
+  std::array<DubinsPath, 6> words{};
+  int n = dubins_all(s, goal, 2.0 / 0.19, &words);
+  ASSERT_GT(n, 0);
+  for (int k = 0; k < n; ++k) EXPECT_FALSE(free_word(words[k])) << "gentle word " << k << " is free";
+  n = dubins_all(s, goal, 1.0 / 0.19, &words);
+  double direct = -1.0;
+  for (int k = 0; k < n && direct < 0; ++k)
+    if (free_word(words[k])) direct = words[k].length();
+  ASSERT_GT(direct, 0.0) << "no direct path at the search radius";
+  const auto ra = a.search->search(s, goal, Clock::now() + std::chrono::seconds(5));
+  const auto rb = b.search->search(s, goal, Clock::now() + std::chrono::seconds(5));
+  ASSERT_EQ(ra.status, SearchStatus::kOk) << ra.reason;
+  ASSERT_EQ(rb.status, SearchStatus::kOk) << rb.reason;
+  EXPECT_GT(rb.length, direct + 0.5);  // the premise: the search alone does not find it
+  EXPECT_NEAR(ra.length, direct, 1e-6);
+  const Pose2D e = end_of(s, ra.segments);
+  EXPECT_NEAR(e.x, goal.x, 1e-6);
+  EXPECT_NEAR(e.y, goal.y, 1e-6);
+  EXPECT_NEAR(std::abs(normalize_angle(e.yaw - goal.yaw)), 0.0, 1e-6);
+  const Path p = sample_segments(s, ra.segments, static_cast<int>(ra.length / 0.1));
+  for (const auto& q : p) ASSERT_TRUE(a.checker->pose_free(q));
+}
+
 TEST(SampleSegments, EqualSpacingAndExactEnds) {
   const std::vector<ArcSegment> segs{{0.0, 3.0}, {0.2, 4.0}, {-0.1, 2.5}};
   const Pose2D s{1, 2, 0.3};

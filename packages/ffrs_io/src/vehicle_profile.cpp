@@ -30,6 +30,8 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"enclosure_recheck_budget", number(&s.enclosure_recheck_budget)},
              {"shortcut", boolean(&s.shortcut)},
              {"shortcut_checks", number(&s.shortcut_checks)},
+             {"shortcut_passes", number(&s.shortcut_passes)},
+             {"shortcut_gentle_factor", number(&s.shortcut_gentle_factor)},
              {"backward_after", number(&s.backward_after)},
              {"backward_budget", number(&s.backward_budget)}};
   SmootherParams& m = p.smoother;

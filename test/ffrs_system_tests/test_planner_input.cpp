@@ -50,9 +50,10 @@ class PlannerProcess : public ::testing::Test {
   static void SetUpTestSuite() {
     prefix_ = "input" + std::to_string(getpid()) + "/";
     const std::string dom = std::to_string(domain());
-    std::vector<std::string> args = {FFRS_PLANNER_EXE, "--config",
-                                     std::string(FFRS_REPO_DIR) + "/config/planner.yaml",
-                                     "--domain", dom, "--prefix", prefix_};
+    std::vector<std::string> args = {
+        FFRS_PLANNER_EXE, "--config", std::string(FFRS_REPO_DIR) + "/config/planner.yaml",
+        "--domain",       dom,        "--prefix",
+        prefix_};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -65,8 +66,8 @@ class PlannerProcess : public ::testing::Test {
                         Profile::kMap);
     req_w_ = p_->writer(&ffrs_msgs_msg_dds__PlanRequest__desc,
                         ros_topic(prefix_, "ffrs/plan_request"), Profile::kCommand);
-    goal_w_ = p_->writer(&geometry_msgs_msg_dds__PoseStamped__desc,
-                         ros_topic(prefix_, "goal_pose"), Profile::kGoal);
+    goal_w_ = p_->writer(&geometry_msgs_msg_dds__PoseStamped__desc, ros_topic(prefix_, "goal_pose"),
+                         Profile::kGoal);
     pose_w_ = p_->writer(&geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc,
                          ros_topic(prefix_, "initialpose"), Profile::kPose);
     ASSERT_TRUE(ffrs::dds::wait_for_writers(status_, 1, 20.0)) << "planner did not come up";
@@ -96,8 +97,8 @@ class PlannerProcess : public ::testing::Test {
       for (int i = 0; i < n; ++i) {
         if (!in[i].valid_data) continue;
         const auto* m = static_cast<const ffrs_msgs_msg_dds__PlanStatus_*>(s[i]);
-        Status st{m->request_id, m->status_name, m->reason, m->status, m->length, m->points,
-                  ++arrivals_};
+        Status st{m->request_id, m->status_name, m->reason,  m->status,
+                  m->length,     m->points,      ++arrivals_};
         seen_[st.id].push_back(st);
       }
       if (n > 0) dds_return_loan(status_, s, n);
@@ -225,8 +226,8 @@ TEST_F(PlannerProcess, BadInputGetsAStatusAndTheNextGoodRequestSucceeds) {
       const auto* m = static_cast<const nav_msgs_msg_dds__Path_*>(s[0]);
       const auto* ps = m->poses._buffer;
       const uint32_t len = m->poses._length;
-      if (len > 0 && std::hypot(ps[len - 1].pose.position.x - 90,
-                                ps[len - 1].pose.position.y - 50) < 1e-6) {
+      if (len > 0 &&
+          std::hypot(ps[len - 1].pose.position.x - 90, ps[len - 1].pose.position.y - 50) < 1e-6) {
         got = true;
         EXPECT_EQ(len, st.points);
         for (uint32_t i = 0; i + 2 < len; ++i) {
@@ -336,8 +337,8 @@ TEST_F(PlannerProcess, MapUpdateDuringPlanningGivesAPathValidOnTheNewMap) {
       const auto* m = static_cast<const nav_msgs_msg_dds__Path_*>(s[0]);
       const uint32_t len = m->poses._length;
       const auto* ps = m->poses._buffer;
-      if (len > 1 && std::hypot(ps[len - 1].pose.position.x - 90,
-                                ps[len - 1].pose.position.y - 10) < 1e-6) {
+      if (len > 1 &&
+          std::hypot(ps[len - 1].pose.position.x - 90, ps[len - 1].pose.position.y - 10) < 1e-6) {
         got = true;
         for (uint32_t i = 0; i + 1 < len; ++i)
           ASSERT_TRUE(checker.segment_free({ps[i].pose.position.x, ps[i].pose.position.y},

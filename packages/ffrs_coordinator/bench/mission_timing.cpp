@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "ffrs_core/path_metrics.hpp"
 #include "ffrs_coordinator/geometry.hpp"
 #include "ffrs_coordinator/mission_planner.hpp"
+#include "ffrs_core/path_metrics.hpp"
 #include "ffrs_io/map_io.hpp"
 #include "ffrs_io/svg_plot.hpp"
 
@@ -60,15 +60,24 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--map") map_path = next();
-    else if (a == "--random") random_n = std::atoi(next().c_str());
-    else if (a == "--seed") seed = static_cast<unsigned>(std::atoi(next().c_str()));
-    else if (a == "--repeat") repeat = std::max(1, std::atoi(next().c_str()));
-    else if (a == "--svg") svg = next();
-    else if (a == "--exhaustive") exhaustive = true;
-    else if (a == "--draw") draw = std::atoi(next().c_str());
-    else if (a == "--zoom") zoom = std::atof(next().c_str());
-    else if (a == "--show") show = true;
+    if (a == "--map")
+      map_path = next();
+    else if (a == "--random")
+      random_n = std::atoi(next().c_str());
+    else if (a == "--seed")
+      seed = static_cast<unsigned>(std::atoi(next().c_str()));
+    else if (a == "--repeat")
+      repeat = std::max(1, std::atoi(next().c_str()));
+    else if (a == "--svg")
+      svg = next();
+    else if (a == "--exhaustive")
+      exhaustive = true;
+    else if (a == "--draw")
+      draw = std::atoi(next().c_str());
+    else if (a == "--zoom")
+      zoom = std::atof(next().c_str());
+    else if (a == "--show")
+      show = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -90,9 +99,9 @@ int main(int argc, char** argv) {
   }
   std::vector<MissionRequest> missions;
   if (random_n <= 0) {
-    missions = {mission(150, 30, 0, 40, 8),   mission(120, 60, 90, 45, 12),
+    missions = {mission(150, 30, 0, 40, 8),    mission(120, 60, 90, 45, 12),
                 mission(200, 40, -90, 30, 15), mission(100, 10, 180, 50, 6),
-                mission(170, 70, 45, 35, 10), mission(262, 118, -90, 40, 8)};
+                mission(170, 70, 45, 35, 10),  mission(262, 118, -90, 40, 8)};
   } else {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> ux(5, 295), uy(5, 145), uyaw(-kPi, kPi);
@@ -158,11 +167,12 @@ int main(int argc, char** argv) {
     for (const std::string& n : p.notes) std::printf("    note: %s\n", n.substr(0, 400).c_str());
     if (show) {
       const MissionRequest& q = missions[m];
-      std::printf("    request: shooter %.3f,%.3f,%.2f hose %.3f,%.3f,%.2f target %.3f,%.3f,%.2f "
-                  "source %.3f,%.3f [deg]\n",
-                  q.shooter_pose.x, q.shooter_pose.y, q.shooter_pose.yaw * 180 / kPi, q.hose_pose.x,
-                  q.hose_pose.y, q.hose_pose.yaw * 180 / kPi, q.target.x, q.target.y,
-                  q.target.yaw * 180 / kPi, q.water_source.x, q.water_source.y);
+      std::printf(
+          "    request: shooter %.3f,%.3f,%.2f hose %.3f,%.3f,%.2f target %.3f,%.3f,%.2f "
+          "source %.3f,%.3f [deg]\n",
+          q.shooter_pose.x, q.shooter_pose.y, q.shooter_pose.yaw * 180 / kPi, q.hose_pose.x,
+          q.hose_pose.y, q.hose_pose.yaw * 180 / kPi, q.target.x, q.target.y,
+          q.target.yaw * 180 / kPi, q.water_source.x, q.water_source.y);
     }
     const bool want = draw >= 0 ? static_cast<int>(m) == draw : p.state == MissionState::kPlanned;
     if (!svg.empty() && !drawn && want) {
@@ -192,15 +202,16 @@ int main(int argc, char** argv) {
         for (auto& pp : in.paths) {
           Path kept;
           for (const Pose2D& q : pp.poses)
-            if (window->contains(q.x, q.y)) kept.push_back(q);
-            else if (!kept.empty()) break;
+            if (window->contains(q.x, q.y))
+              kept.push_back(q);
+            else if (!kept.empty())
+              break;
           pp.poses = kept;
         }
         in.start.reset();
         in.curvature_panel = false;
       }
-      if (!io::write_plan_svg(svg, *gm, in, &err))
-        std::fprintf(stderr, "svg: %s\n", err.c_str());
+      if (!io::write_plan_svg(svg, *gm, in, &err)) std::fprintf(stderr, "svg: %s\n", err.c_str());
     }
   }
   const Stats st = compute_stats(times), so = compute_stats(times_ok);

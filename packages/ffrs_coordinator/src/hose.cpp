@@ -1,8 +1,8 @@
 #include "ffrs_coordinator/hose.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <unordered_map>
@@ -128,8 +128,8 @@ LaidHose lay_hose(const Pose2D& shooter_pose, const Footprint& shooter, const Pa
   auto connect = [&](std::size_t k, int side, double max_turn, Connection* out) -> bool {
     const Point2 p{rollback[k].x, rollback[k].y};
     const std::size_t j = k + 1 < n ? k : k - 1;  // track direction at p: segment j -> j + 1
-    const double yaw = std::atan2(rollback[j + 1].y - rollback[j].y,
-                                  rollback[j + 1].x - rollback[j].x);
+    const double yaw =
+        std::atan2(rollback[j + 1].y - rollback[j].y, rollback[j + 1].x - rollback[j].x);
     // Circle through p tangent to the track, on the given side.
     const Point2 o{p.x - side * radius * std::sin(yaw), p.y + side * radius * std::cos(yaw)};
     const double vx = o.x - c.x, vy = o.y - c.y, dist = std::hypot(vx, vy);
@@ -138,7 +138,7 @@ LaidHose lay_hose(const Pose2D& shooter_pose, const Footprint& shooter, const Pa
       return false;
     }
     const double alpha = std::atan2(vy, vx), beta = std::acos(-radius / dist);
-    const double phi_t = side > 0 ? alpha - beta : alpha + beta;  // tangent point on the circle
+    const double phi_t = side > 0 ? alpha - beta : alpha + beta;    // tangent point on the circle
     const double phi_k = side > 0 ? yaw - kPi / 2 : yaw + kPi / 2;  // p on the circle
     double turn = side > 0 ? mod2pi(phi_k - phi_t) : mod2pi(phi_t - phi_k);
     if (turn > kTwoPi - 1e-9) turn = 0.0;
@@ -151,8 +151,8 @@ LaidHose lay_hose(const Pose2D& shooter_pose, const Footprint& shooter, const Pa
     const double sx = t.x - c.x, sy = t.y - c.y, straight = std::hypot(sx, sy);
     // Direction in which the hose leaves the coupling: the straight part, or the arc's start.
     const double dep = straight > 1e-6 ? std::atan2(sy, sx) : phi_t + side * kPi / 2;
-    const double off = std::acos(std::clamp(std::cos(dep) * back.x + std::sin(dep) * back.y,
-                                            -1.0, 1.0));
+    const double off =
+        std::acos(std::clamp(std::cos(dep) * back.x + std::sin(dep) * back.y, -1.0, 1.0));
     if (off > hp.coupling_max_angle) {
       ++h.rejected_angle;
       return false;
@@ -163,22 +163,22 @@ LaidHose lay_hose(const Pose2D& shooter_pose, const Footprint& shooter, const Pa
     }
     // Sample: straight pieces from the coupling to t, then the arc up to (excluding) p.
     Path pts;
-    const int ns = straight > 1e-6 ? std::max(1, static_cast<int>(std::ceil(
-                                                     straight / hp.max_piece - 1e-9)))
-                                   : 0;
+    const int ns = straight > 1e-6
+                       ? std::max(1, static_cast<int>(std::ceil(straight / hp.max_piece - 1e-9)))
+                       : 0;
     for (int m = 0; m < ns; ++m) {
       const double u = static_cast<double>(m) / ns;
       pts.push_back({c.x + u * sx, c.y + u * sy, dep});
     }
     const double arc_len = radius * turn;
-    const int na = arc_len > 1e-6 ? std::max(1, static_cast<int>(std::ceil(
-                                                    arc_len / hp.max_piece - 1e-9)))
-                                  : 0;
+    const int na = arc_len > 1e-6
+                       ? std::max(1, static_cast<int>(std::ceil(arc_len / hp.max_piece - 1e-9)))
+                       : 0;
     for (int m = 0; m < na; ++m) {
       // Travel on a left (CCW) circle increases the angle; on a right (CW) circle decreases it.
       const double ang = side > 0 ? phi_t + turn * m / na : phi_t - turn * m / na;
-      pts.push_back({o.x + radius * std::cos(ang), o.y + radius * std::sin(ang),
-                     ang + side * kPi / 2});
+      pts.push_back(
+          {o.x + radius * std::cos(ang), o.y + radius * std::sin(ang), ang + side * kPi / 2});
     }
     if (pts.empty()) return false;  // the coupling is on the track itself
     // Collision: every connection piece on free cells, outside the shooter's body.
@@ -233,8 +233,7 @@ LaidHose lay_hose(const Pose2D& shooter_pose, const Footprint& shooter, const Pa
     out->turn = turn;
     out->length = 0.0;
     for (std::size_t m = 0; m < out->pts.size(); ++m) {
-      const Point2 q =
-          m + 1 < out->pts.size() ? Point2{out->pts[m + 1].x, out->pts[m + 1].y} : p;
+      const Point2 q = m + 1 < out->pts.size() ? Point2{out->pts[m + 1].x, out->pts[m + 1].y} : p;
       out->length += std::hypot(q.x - out->pts[m].x, q.y - out->pts[m].y);
     }
     out->side = turn > 0 ? side : 0;

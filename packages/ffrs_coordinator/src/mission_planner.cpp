@@ -7,8 +7,8 @@
 #include <optional>
 #include <sstream>
 
-#include "ffrs_core/path_metrics.hpp"
 #include "ffrs_coordinator/geometry.hpp"
+#include "ffrs_core/path_metrics.hpp"
 
 namespace ffrs::coordinator {
 
@@ -44,27 +44,42 @@ bool finite_pose(const Pose2D& p) { return is_finite(p); }
 
 const char* to_string(MissionState s) {
   switch (s) {
-    case MissionState::kAccepted: return "accepted";
-    case MissionState::kPlanning: return "planning";
-    case MissionState::kPlanned: return "planned";
-    case MissionState::kRejected: return "rejected";
-    case MissionState::kSuperseded: return "superseded";
+    case MissionState::kAccepted:
+      return "accepted";
+    case MissionState::kPlanning:
+      return "planning";
+    case MissionState::kPlanned:
+      return "planned";
+    case MissionState::kRejected:
+      return "rejected";
+    case MissionState::kSuperseded:
+      return "superseded";
   }
   return "unknown";
 }
 
 const char* to_string(Rejection r) {
   switch (r) {
-    case Rejection::kNone: return "none";
-    case Rejection::kInvalidRequest: return "invalid_request";
-    case Rejection::kShooterRouteInfeasible: return "shooter_route_infeasible";
-    case Rejection::kNoRoomAtTarget: return "no_room_at_target";
-    case Rejection::kHoseRouteInfeasible: return "hose_route_infeasible";
-    case Rejection::kNoTurnAround: return "no_turn_around";
-    case Rejection::kWaterSourceUnreachable: return "water_source_unreachable";
-    case Rejection::kHoseTooShort: return "hose_too_short";
-    case Rejection::kTimeBudget: return "time_budget";
-    case Rejection::kCancelled: return "cancelled";
+    case Rejection::kNone:
+      return "none";
+    case Rejection::kInvalidRequest:
+      return "invalid_request";
+    case Rejection::kShooterRouteInfeasible:
+      return "shooter_route_infeasible";
+    case Rejection::kNoRoomAtTarget:
+      return "no_room_at_target";
+    case Rejection::kHoseRouteInfeasible:
+      return "hose_route_infeasible";
+    case Rejection::kNoTurnAround:
+      return "no_turn_around";
+    case Rejection::kWaterSourceUnreachable:
+      return "water_source_unreachable";
+    case Rejection::kHoseTooShort:
+      return "hose_too_short";
+    case Rejection::kTimeBudget:
+      return "time_budget";
+    case Rejection::kCancelled:
+      return "cancelled";
   }
   return "unknown";
 }
@@ -94,8 +109,8 @@ bool validate(const MissionPlannerConfig& c, std::string* error) {
     return fail("hose.max_drag must be finite and > 0 m");
   if (!(c.hose.arc_margin >= 0 && c.hose.arc_margin < 1))
     return fail("hose.arc_margin must be in [0, 1)");
-  if (!(c.hose.max_arc_turn >= 0 && c.hose.max_arc_turn <= kPi &&
-        c.hose.max_arc_turn_wide >= 0 && c.hose.max_arc_turn_wide <= kPi))
+  if (!(c.hose.max_arc_turn >= 0 && c.hose.max_arc_turn <= kPi && c.hose.max_arc_turn_wide >= 0 &&
+        c.hose.max_arc_turn_wide <= kPi))
     return fail("hose.max_arc_turn and max_arc_turn_wide must be in [0, pi] rad");
   if (!(c.hose.collision_step > 0 && c.hose.collision_step <= 0.5))
     return fail("hose.collision_step must be in (0, 0.5] m");
@@ -193,7 +208,8 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
   if (!(req.gap_min > 0 && req.gap_max > req.gap_min && std::isfinite(req.gap_max)))
     return reject(Rejection::kInvalidRequest,
                   "invalid request: the following gap limits must satisfy 0 < gap_min < gap_max "
-                  "(got " + fmt(req.gap_min) + ", " + fmt(req.gap_max) + " m)");
+                  "(got " +
+                      fmt(req.gap_min) + ", " + fmt(req.gap_max) + " m)");
   if (!(req.shooter_speed > 0 && req.hose_speed > 0 && std::isfinite(req.shooter_speed) &&
         std::isfinite(req.hose_speed)))
     return reject(Rejection::kInvalidRequest, "invalid request: speeds must be finite and > 0 m/s");
@@ -222,8 +238,8 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
 
   // ---- 2. shooter route
   auto ts = Clock::now();
-  PlanResult rs = impl_->shooter->plan(req.shooter_pose, req.target, cancel,
-                                       budget(cf.route_time_budget));
+  PlanResult rs =
+      impl_->shooter->plan(req.shooter_pose, req.target, cancel, budget(cf.route_time_budget));
   ++tm.core_plans;
   tm.shooter_ms = ms_since(ts);
   if (rs.status == PlanStatus::kCancelled || cancelled())
@@ -293,10 +309,12 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
   if (stops.empty())
     return reject(Rejection::kNoRoomAtTarget,
                   "no room behind the shooter at the target: no stop pose on its route with a gap "
-                  "in [" + fmt(req.gap_min) + ", " + fmt(req.gap_max) + "] m keeps the robots " +
-                      fmt(cf.robot_clearance) + " m apart (best " + fmt(best_sep, 2) + " m) with "
-                      "the hose robot's footprint free (" + std::to_string(stop_blocked) +
-                      " blocked)");
+                  "in [" +
+                      fmt(req.gap_min) + ", " + fmt(req.gap_max) + "] m keeps the robots " +
+                      fmt(cf.robot_clearance) + " m apart (best " + fmt(best_sep, 2) +
+                      " m) with "
+                      "the hose robot's footprint free (" +
+                      std::to_string(stop_blocked) + " blocked)");
   // Stops to try: the smallest gap, then about the middle and the end of what fits (a wider
   // gap leaves a different turn-around).
   std::vector<std::size_t> attempts = {0};
@@ -337,8 +355,9 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
       }
       auto it = join_cache.find(kj);
       if (it == join_cache.end()) {
-        it = join_cache.emplace(kj, impl_->hose->plan(req.hose_pose, route[kj], cancel,
-                                                      budget(cf.join_time_budget)))
+        it = join_cache
+                 .emplace(kj, impl_->hose->plan(req.hose_pose, route[kj], cancel,
+                                                budget(cf.join_time_budget)))
                  .first;
         ++tm.core_plans;
       }
@@ -355,9 +374,8 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
       const double join_len = path_length(p);
       p.insert(p.end(), route.begin() + static_cast<std::ptrdiff_t>(kj) + 1,
                route.begin() + static_cast<std::ptrdiff_t>(stop.k) + 1);
-      const ValidationReport rep = validate_path(p, req.hose_pose, route[stop.k],
-                                                 impl_->hose->validation_checker(),
-                                                 impl_->route_vp);
+      const ValidationReport rep = validate_path(
+          p, req.hose_pose, route[stop.k], impl_->hose->validation_checker(), impl_->route_vp);
       if (!rep.ok) {
         why.push_back(at + "merged route invalid: " + rep.reason);
         continue;
@@ -428,8 +446,7 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
   // Rollback from `start` to the water source, the path prefixed by `prefix` (the turn-around
   // from the stop pose to a via pose, or empty). `limit`: plan only `retry_source_plans`
   // candidates; `diagnose`: tell a turn-around failure from an unreachable source.
-  auto search_from = [&](const Pose2D& stop_pose, const Path& prefix, bool limit,
-                         bool diagnose) {
+  auto search_from = [&](const Pose2D& stop_pose, const Path& prefix, bool limit, bool diagnose) {
     Rollback rb;
     Planner& planner = *impl_->rollback;
     const CollisionChecker& vchk = planner.validation_checker();
@@ -447,8 +464,8 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
       if (rad <= 0) continue;
       const int m = frac < 0.75 ? 8 : 16;
       for (int i = 0; i < m; ++i)
-        positions.push_back({src.x + rad * std::cos(i * kTwoPi / m),
-                             src.y + rad * std::sin(i * kTwoPi / m)});
+        positions.push_back(
+            {src.x + rad * std::cos(i * kTwoPi / m), src.y + rad * std::sin(i * kTwoPi / m)});
     }
     std::vector<std::optional<Pose2D>> goal_at(static_cast<std::size_t>(nh));
     std::vector<int> order;  // available indices by angular distance from the bearing
@@ -610,8 +627,10 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
       ++tm.core_plans;
       if (w.status == PlanStatus::kOk) {
         rb.rejection = Rejection::kNoTurnAround;
-        rb.reason = "no turn-around fits at the target: the hose robot cannot turn from its "
-                    "stop pose " + fmt_pose(start) + " without reversing (" + first_fail + ")";
+        rb.reason =
+            "no turn-around fits at the target: the hose robot cannot turn from its "
+            "stop pose " +
+            fmt_pose(start) + " without reversing (" + first_fail + ")";
         return rb;
       }
     }
@@ -629,8 +648,8 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
     rb.rejection = Rejection::kNoTurnAround;
     const std::vector<Path> legs = find_vias(stop_pose);
     if (legs.empty()) {
-      rb.reason = "no turn-around fits at the target: no via pose within " +
-                  fmt(cf.hose.max_drag) + " m of turn-around lets the hose leave the coupling";
+      rb.reason = "no turn-around fits at the target: no via pose within " + fmt(cf.hose.max_drag) +
+                  " m of turn-around lets the hose leave the coupling";
       return rb;
     }
     for (const Path& leg : legs) {
@@ -662,8 +681,8 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
         last_rej = Rejection::kHoseRouteInfeasible;
         last_reason = "hose robot route infeasible: " + hr.reason;
       }
-      out.notes.push_back("stop gap " + fmt(stop.gap) + " m: hose robot route infeasible: " +
-                          hr.reason);
+      out.notes.push_back("stop gap " + fmt(stop.gap) +
+                          " m: hose robot route infeasible: " + hr.reason);
       if (!extended) {  // the junction rarely depends on the stop, but try the others
         extended = true;
         for (std::size_t i = 1; i < attempts.size(); ++i) tries.push_back({attempts[i], false});
@@ -675,8 +694,8 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
     tm.rollback_ms += ms_since(tr);
     if (cancelled()) return reject(Rejection::kCancelled, "cancelled");
     if (!rb.ok) {
-      out.notes.push_back("stop gap " + fmt(stop.gap) + " m" + (via ? " (via pose)" : "") +
-                          ": " + rb.reason);
+      out.notes.push_back("stop gap " + fmt(stop.gap) + " m" + (via ? " (via pose)" : "") + ": " +
+                          rb.reason);
       if (!turn_failed) {  // report the first stop's diagnosis
         last_rej = rb.rejection;
         last_reason = rb.reason;
@@ -718,16 +737,19 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
     out.hose_laid = out.laid_hose.length;
     out.hose_used = out.hose_laid + 2.0 * cf.hose_end_slack;
     out.hose_spare = hose_length - out.hose_used;
-    out.hose_end_distance = std::hypot(out.laid_hose.points.back().x - src.x,
-                                       out.laid_hose.points.back().y - src.y);
+    out.hose_end_distance =
+        std::hypot(out.laid_hose.points.back().x - src.x, out.laid_hose.points.back().y - src.y);
     out.approach_time = out.schedule.samples.back().t;
     out.rollback_time = out.rollback_length / req.hose_speed;
     out.mission_time = out.approach_time + out.rollback_time;
     if (out.hose_used > hose_length + 1e-9) {
       return reject(Rejection::kHoseTooShort,
-                    "hose too short by " + fmt(out.hose_used - hose_length) + " m: the laid hose "
-                    "needs " + fmt(out.hose_used) + " m (" + fmt(out.hose_laid) + " m laid + 2 x " +
-                    fmt(cf.hose_end_slack) + " m slack), the hose is " + fmt(hose_length) + " m");
+                    "hose too short by " + fmt(out.hose_used - hose_length) +
+                        " m: the laid hose "
+                        "needs " +
+                        fmt(out.hose_used) + " m (" + fmt(out.hose_laid) + " m laid + 2 x " +
+                        fmt(cf.hose_end_slack) + " m slack), the hose is " + fmt(hose_length) +
+                        " m");
     }
     out.state = MissionState::kPlanned;
     out.rejection = Rejection::kNone;

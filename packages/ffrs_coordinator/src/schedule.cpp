@@ -20,8 +20,8 @@ struct SimResult {
 
 SimResult simulate(const Path& lead, const std::vector<double>& lead_s, const Path& follow,
                    const std::vector<double>& follow_s, double sj, double lj,
-                   const Footprint& lead_fp, const Footprint& follow_fp,
-                   const ScheduleParams& p, double delay) {
+                   const Footprint& lead_fp, const Footprint& follow_fp, const ScheduleParams& p,
+                   double delay) {
   SimResult out;
   Schedule& sc = out.schedule;
   sc.dt = p.dt;
@@ -129,8 +129,8 @@ Schedule build_schedule(const Path& shooter_route, const Path& hose_route, doubl
   const double end_gap = ls.back() - (join_route_s + lh.back() - join_hose_s);
   if (end_gap < p.gap_min - 1e-6 || end_gap > p.gap_max + 1e-6) {
     std::ostringstream os;
-    os << "the routes end " << end_gap << " m apart along the route, outside [" << p.gap_min
-       << ", " << p.gap_max << "] m";
+    os << "the routes end " << end_gap << " m apart along the route, outside [" << p.gap_min << ", "
+       << p.gap_max << "] m";
     return fail(os.str());
   }
   // Start delay: the follower reaches the junction when the leader is join_gap_target past it.

@@ -80,8 +80,8 @@ void expect_valid_hose(const fc::LaidHose& h, const Path& track, Point2 c, Point
   for (std::size_t m = 0; m + 1 < h.connection_points; ++m) {
     const Point2 a{h.points[m].x, h.points[m].y}, b{h.points[m + 1].x, h.points[m + 1].y};
     for (std::size_t i = h.touchdown_index + 1; i + 1 < track.size(); ++i)
-      ASSERT_FALSE(fc::segments_intersect(a, b, {track[i].x, track[i].y},
-                                          {track[i + 1].x, track[i + 1].y}))
+      ASSERT_FALSE(
+          fc::segments_intersect(a, b, {track[i].x, track[i].y}, {track[i + 1].x, track[i + 1].y}))
           << "connection piece " << m << " crosses track segment " << i;
   }
   const auto s = fc::arc_lengths(track);
@@ -110,9 +110,8 @@ TEST(Hose, TautLineTouchesDownAtTheTangentOfATurnBehindTheShooter) {
   const double phi = alpha + std::acos(r / R);
   const Point2 t{o.x + r * std::cos(phi), o.y + r * std::sin(phi)};
   const Point2 a = {rollback[h.touchdown_index].x, rollback[h.touchdown_index].y};
-  EXPECT_LT(std::hypot(a.x - t.x, a.y - t.y), 1.0) << "touchdown (" << a.x << ", " << a.y
-                                                   << ") vs tangent (" << t.x << ", " << t.y
-                                                   << ")";
+  EXPECT_LT(std::hypot(a.x - t.x, a.y - t.y), 1.0)
+      << "touchdown (" << a.x << ", " << a.y << ") vs tangent (" << t.x << ", " << t.y << ")";
   EXPECT_NEAR(h.connection_length, std::hypot(a.x - c.x, a.y - c.y), 0.05);
 }
 
@@ -205,8 +204,8 @@ TEST(Hose, StraightAwayBehindTheShooterIsAStraightHose) {
 TEST(Hose, SegmentsIntersect) {
   EXPECT_TRUE(fc::segments_intersect({0, 0}, {2, 2}, {0, 2}, {2, 0}));
   EXPECT_FALSE(fc::segments_intersect({0, 0}, {1, 1}, {0, 2}, {0.9, 1.1}));
-  EXPECT_TRUE(fc::segments_intersect({0, 0}, {2, 0}, {1, 0}, {1, 3}));  // touching
-  EXPECT_FALSE(fc::segments_intersect({0, 0}, {2, 0}, {3, 0}, {4, 0}));  // collinear apart
+  EXPECT_TRUE(fc::segments_intersect({0, 0}, {2, 0}, {1, 0}, {1, 3}));    // touching
+  EXPECT_FALSE(fc::segments_intersect({0, 0}, {2, 0}, {3, 0}, {4, 0}));   // collinear apart
   EXPECT_TRUE(fc::segments_intersect({0, 0}, {2, 0}, {1.5, 0}, {4, 0}));  // collinear overlap
 }
 

@@ -55,8 +55,8 @@ TEST(Schedule, EqualSpeedsDelayFollowerUntilTheGapOpens) {
   p.gap_min = 8;
   p.gap_max = 25;
   p.join_gap_target = 10;
-  const fc::Schedule sc = fc::build_schedule(s.lead, s.follow, 0.0, s.lj, Footprint{},
-                                             Footprint{}, p);
+  const fc::Schedule sc =
+      fc::build_schedule(s.lead, s.follow, 0.0, s.lj, Footprint{}, Footprint{}, p);
   expect_invariant(sc, p);
   // (0 + 10) / 1 - 10 / 1 = 0: the follower starts at once and keeps a 10 m gap... along the
   // line it is already 10 m behind, so the gap along the route is 10 m when it joins.
@@ -75,8 +75,8 @@ TEST(Schedule, FasterFollowerWaitsAtTheMinimumGap) {
   p.shooter_speed = 0.5;
   p.hose_speed = 2.0;
   p.join_gap_target = 10;
-  const fc::Schedule sc = fc::build_schedule(s.lead, s.follow, 0.0, s.lj, Footprint{},
-                                             Footprint{}, p);
+  const fc::Schedule sc =
+      fc::build_schedule(s.lead, s.follow, 0.0, s.lj, Footprint{}, Footprint{}, p);
   expect_invariant(sc, p);
   // Joins 10 m behind after a delay of 10 / 0.5 - 10 / 2 = 15 s, then closes to 8 m.
   EXPECT_NEAR(sc.hose_start_delay, 15.0, 1e-9);
@@ -98,8 +98,8 @@ TEST(Schedule, SlowerFollowerMakesTheLeaderWaitAtTheMaximumGap) {
   p.shooter_speed = 2.0;
   p.hose_speed = 0.5;
   p.join_gap_target = 10;
-  const fc::Schedule sc = fc::build_schedule(s.lead, s.follow, 0.0, s.lj, Footprint{},
-                                             Footprint{}, p);
+  const fc::Schedule sc =
+      fc::build_schedule(s.lead, s.follow, 0.0, s.lj, Footprint{}, Footprint{}, p);
   expect_invariant(sc, p);
   EXPECT_NEAR(sc.max_gap, 20.0, 1e-6);
   EXPECT_GT(sc.shooter_wait, 50.0);
@@ -111,8 +111,8 @@ TEST(Schedule, RejectsEndGapOutsideTheLimits) {
   fc::ScheduleParams p;
   p.gap_min = 8;
   p.gap_max = 25;
-  const fc::Schedule sc = fc::build_schedule(s.lead, s.follow, 0.0, s.lj, Footprint{},
-                                             Footprint{}, p);
+  const fc::Schedule sc =
+      fc::build_schedule(s.lead, s.follow, 0.0, s.lj, Footprint{}, Footprint{}, p);
   EXPECT_FALSE(sc.ok);
   EXPECT_NE(sc.reason.find("outside"), std::string::npos) << sc.reason;
 }

@@ -51,7 +51,7 @@ DistanceField::DistanceField(const GridMap& map)
   const int pw = width_ + 2;
   const int ph = height_ + 2;
   const std::size_t pn = static_cast<std::size_t>(pw) * ph;
-  std::vector<double> col(pn);       // after the column pass: squared distance along columns
+  std::vector<double> col(pn);  // after the column pass: squared distance along columns
   std::vector<std::int32_t> col_row(pn);
   const int m = std::max(pw, ph);
   std::vector<double> f(m), d(m), z(m + 1);

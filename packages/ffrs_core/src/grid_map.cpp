@@ -27,8 +27,8 @@ std::optional<GridMap> GridMap::create(int width, int height, double resolution,
   if (std::abs(origin.x) > kMaxOrigin || std::abs(origin.y) > kMaxOrigin)
     return fail("map origin is more than 1e7 m from 0");
   if (static_cast<std::int64_t>(blocked.size()) != n)
-    return fail("map data has " + std::to_string(blocked.size()) + " cells, expected width*height = " +
-                std::to_string(n));
+    return fail("map data has " + std::to_string(blocked.size()) +
+                " cells, expected width*height = " + std::to_string(n));
   GridMap m;
   m.width_ = width;
   m.height_ = height;

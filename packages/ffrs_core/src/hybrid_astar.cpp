@@ -14,8 +14,10 @@ namespace {
 class BinTable {
  public:
   void clear() {
-    if (keys_.empty()) keys_.assign(1 << 14, 0), vals_.assign(1 << 14, -1);
-    else std::fill(keys_.begin(), keys_.end(), 0);
+    if (keys_.empty())
+      keys_.assign(1 << 14, 0), vals_.assign(1 << 14, -1);
+    else
+      std::fill(keys_.begin(), keys_.end(), 0);
     size_ = 0;
   }
   // Returns a reference to the value slot of `key` (inserting -1 if absent).
@@ -109,7 +111,7 @@ struct HybridAStar::Impl {
   std::shared_ptr<ObstacleHeuristic> heur;
   ObstacleHeuristic& h2d;
   std::vector<Primitive> prims;
-  std::vector<ArcSegment> check_prims;  // finer primitives of the enclosure check
+  std::vector<ArcSegment> check_prims;                  // finer primitives of the enclosure check
   std::shared_ptr<const CollisionChecker> enc_checker;  // enclosure check model
   double enc_step = 0.1;
   std::size_t sparse_stride = 1;  // samples per check of the backward reachability search
@@ -195,7 +197,8 @@ struct HybridAStar::Impl {
     const int bx = static_cast<int>(std::floor((x - origin_x) / p.xy_resolution));
     const int by = static_cast<int>(std::floor((y - origin_y) / p.xy_resolution));
     // yaw is in (-pi, pi] (normalised by the callers): no fmod here.
-    int bt = static_cast<int>(std::floor((yaw < 0 ? yaw + kTwoPi : yaw) / kTwoPi * p.heading_bins + 0.5));
+    int bt = static_cast<int>(
+        std::floor((yaw < 0 ? yaw + kTwoPi : yaw) / kTwoPi * p.heading_bins + 0.5));
     if (bt >= p.heading_bins) bt -= p.heading_bins;
     if (bt < 0) bt += p.heading_bins;
     return (static_cast<std::uint64_t>(bt) * bins_y + static_cast<std::uint64_t>(by)) * bins_x +
@@ -491,8 +494,9 @@ struct HybridAStar::Impl {
     h2d.reset({goal.x, goal.y}, {start.x, start.y});
     if (!h2d.connected(start.x, start.y, goal.x, goal.y)) {
       res.status = SearchStatus::kNoPath;
-      res.reason = "start and goal lie in different free areas of the map (no corridor wide "
-                   "enough for the robot connects them)";
+      res.reason =
+          "start and goal lie in different free areas of the map (no corridor wide "
+          "enough for the robot connects them)";
       return res;
     }
 
@@ -540,13 +544,14 @@ struct HybridAStar::Impl {
       }
       const bool first_check =
           !enclosure_checked && res.expansions > static_cast<std::size_t>(p.enclosure_check_after);
-      const bool recheck = p.enclosure_recheck_after > 0 &&
-                           res.expansions == static_cast<std::size_t>(p.enclosure_recheck_after) + 1;
+      const bool recheck =
+          p.enclosure_recheck_after > 0 &&
+          res.expansions == static_cast<std::size_t>(p.enclosure_recheck_after) + 1;
       if (first_check || recheck) {
         enclosure_checked = true;
         std::size_t visited = 0;
-        const std::size_t budget = static_cast<std::size_t>(
-            first_check ? p.enclosure_budget : p.enclosure_recheck_budget);
+        const std::size_t budget =
+            static_cast<std::size_t>(first_check ? p.enclosure_budget : p.enclosure_recheck_budget);
         if (enclosed(goal, start, true, budget, deadline, cancel, &visited)) {
           res.status = SearchStatus::kNoPath;
           res.reason = "the goal pose can only be reached from an enclosed area (" +
@@ -651,7 +656,8 @@ struct HybridAStar::Impl {
       res.reason = "at the search margin the goal pose can only be reached from about " +
                    std::to_string(res.backward_bins) +
                    " states (binned backward search); the search explored all of them it could "
-                   "reach (" + std::to_string(res.expansions) + " expansions) without a connection";
+                   "reach (" +
+                   std::to_string(res.expansions) + " expansions) without a connection";
     if (res.status == SearchStatus::kNoPath && res.reason.empty())
       res.reason = "every reachable state was explored (" + std::to_string(res.expansions) +
                    " expansions) without a collision-free connection to the goal";
@@ -669,8 +675,8 @@ HybridAStar::HybridAStar(std::shared_ptr<const MapContext> map,
 
 HybridAStar::~HybridAStar() = default;
 
-void HybridAStar::set_enclosure_model(std::shared_ptr<const CollisionChecker> checker,
-                                      double kappa, double check_step) {
+void HybridAStar::set_enclosure_model(std::shared_ptr<const CollisionChecker> checker, double kappa,
+                                      double check_step) {
   impl_->set_enclosure(std::move(checker), kappa, check_step);
 }
 

@@ -9,26 +9,40 @@ namespace ffrs {
 
 const char* to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kOk: return "ok";
-    case PlanStatus::kInvalidInput: return "invalid_input";
-    case PlanStatus::kStartOutsideMap: return "start_outside_map";
-    case PlanStatus::kGoalOutsideMap: return "goal_outside_map";
-    case PlanStatus::kStartInCollision: return "start_in_collision";
-    case PlanStatus::kGoalInCollision: return "goal_in_collision";
-    case PlanStatus::kNoPath: return "no_path";
-    case PlanStatus::kTimeout: return "timeout";
-    case PlanStatus::kInvalidPath: return "invalid_path";
-    case PlanStatus::kCancelled: return "cancelled";
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kInvalidInput:
+      return "invalid_input";
+    case PlanStatus::kStartOutsideMap:
+      return "start_outside_map";
+    case PlanStatus::kGoalOutsideMap:
+      return "goal_outside_map";
+    case PlanStatus::kStartInCollision:
+      return "start_in_collision";
+    case PlanStatus::kGoalInCollision:
+      return "goal_in_collision";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kInvalidPath:
+      return "invalid_path";
+    case PlanStatus::kCancelled:
+      return "cancelled";
   }
   return "?";
 }
 
 const char* to_string(PathSource s) {
   switch (s) {
-    case PathSource::kNone: return "none";
-    case PathSource::kSmoothed: return "smoothed";
-    case PathSource::kEarlierIterate: return "earlier_iterate";
-    case PathSource::kUnsmoothed: return "unsmoothed";
+    case PathSource::kNone:
+      return "none";
+    case PathSource::kSmoothed:
+      return "smoothed";
+    case PathSource::kEarlierIterate:
+      return "earlier_iterate";
+    case PathSource::kUnsmoothed:
+      return "unsmoothed";
   }
   return "?";
 }
@@ -40,15 +54,22 @@ bool validate(const PlannerParams& p, std::string* error) {
   };
   if (!validate(p.robot, error)) return false;
   const SearchParams& s = p.search;
-  if (!(s.xy_resolution > 0 && s.xy_resolution <= 10)) return fail("search.xy_resolution must be in (0, 10] m");
-  if (s.heading_bins < 8 || s.heading_bins > 720) return fail("search.heading_bins must be in [8, 720]");
+  if (!(s.xy_resolution > 0 && s.xy_resolution <= 10))
+    return fail("search.xy_resolution must be in (0, 10] m");
+  if (s.heading_bins < 8 || s.heading_bins > 720)
+    return fail("search.heading_bins must be in [8, 720]");
   if (!(s.step > 0 && s.step <= 20)) return fail("search.step must be in (0, 20] m");
-  if (s.curvature_steps < 1 || s.curvature_steps > 10) return fail("search.curvature_steps must be in [1, 10]");
-  if (!(s.curve_penalty >= 0 && s.curve_penalty <= 10)) return fail("search.curve_penalty must be in [0, 10]");
-  if (!(s.switch_penalty >= 0 && s.switch_penalty <= 100)) return fail("search.switch_penalty must be in [0, 100] m");
-  if (!(s.heuristic_weight >= 1 && s.heuristic_weight <= 10)) return fail("search.heuristic_weight must be in [1, 10]");
+  if (s.curvature_steps < 1 || s.curvature_steps > 10)
+    return fail("search.curvature_steps must be in [1, 10]");
+  if (!(s.curve_penalty >= 0 && s.curve_penalty <= 10))
+    return fail("search.curve_penalty must be in [0, 10]");
+  if (!(s.switch_penalty >= 0 && s.switch_penalty <= 100))
+    return fail("search.switch_penalty must be in [0, 100] m");
+  if (!(s.heuristic_weight >= 1 && s.heuristic_weight <= 10))
+    return fail("search.heuristic_weight must be in [1, 10]");
   if (s.escalate_every < 0) return fail("search.escalate_every must be >= 0");
-  if (!(s.escalate_factor >= 1 && s.escalate_factor <= 10)) return fail("search.escalate_factor must be in [1, 10]");
+  if (!(s.escalate_factor >= 1 && s.escalate_factor <= 10))
+    return fail("search.escalate_factor must be in [1, 10]");
   if (!(s.max_heuristic_weight >= s.heuristic_weight && s.max_heuristic_weight <= 20))
     return fail("search.max_heuristic_weight must be in [heuristic_weight, 20]");
   if (s.enclosure_check_after < 0) return fail("search.enclosure_check_after must be >= 0");
@@ -66,23 +87,30 @@ bool validate(const PlannerParams& p, std::string* error) {
   if (s.backward_after < 0) return fail("search.backward_after must be >= 0");
   if (s.backward_budget < 1 || s.backward_budget > 10000000)
     return fail("search.backward_budget must be in [1, 1e7]");
-  if (!(s.analytic_every >= 1e-3 && s.analytic_every <= 1e6)) return fail("search.analytic_every must be in [1e-3, 1e6] m");
+  if (!(s.analytic_every >= 1e-3 && s.analytic_every <= 1e6))
+    return fail("search.analytic_every must be in [1e-3, 1e6] m");
   if (s.max_expansions < 1) return fail("search.max_expansions must be positive");
-  if (!(s.time_budget > 0 && s.time_budget <= 3600)) return fail("search.time_budget must be in (0, 3600] s");
+  if (!(s.time_budget > 0 && s.time_budget <= 3600))
+    return fail("search.time_budget must be in (0, 3600] s");
   const SmootherParams& m = p.smoother;
   if (!(m.w_obstacle >= 0 && m.w_curvature >= 0 && m.w_smoothness >= 0) ||
       !std::isfinite(m.w_obstacle + m.w_curvature + m.w_smoothness))
     return fail("smoother weights must be finite and >= 0");
   if (!(m.d_max >= 0 && m.d_max <= 100)) return fail("smoother.d_max must be in [0, 100] m");
-  if (m.max_iterations < 0 || m.max_iterations > 100000) return fail("smoother.max_iterations must be in [0, 100000]");
+  if (m.max_iterations < 0 || m.max_iterations > 100000)
+    return fail("smoother.max_iterations must be in [0, 100000]");
   if (!(m.x_sat >= 0 && m.x_sat <= 1000)) return fail("smoother.x_sat must be in [0, 1000]");
   if (!(m.alpha > 0 && m.alpha <= 10)) return fail("smoother.alpha must be in (0, 10]");
   if (!(m.max_step > 0 && m.max_step <= 10)) return fail("smoother.max_step must be in (0, 10] m");
-  if (!(p.kappa_margin >= 0 && p.kappa_margin < 0.5)) return fail("kappa_margin must be in [0, 0.5)");
-  if (!(p.smoother_kappa_margin >= 0 && p.smoother_kappa_margin < 0.5)) return fail("smoother_kappa_margin must be in [0, 0.5)");
-  if (!(p.path_spacing >= 0.05 && p.path_spacing <= 1.0)) return fail("path_spacing must be in [0.05, 1] m");
+  if (!(p.kappa_margin >= 0 && p.kappa_margin < 0.5))
+    return fail("kappa_margin must be in [0, 0.5)");
+  if (!(p.smoother_kappa_margin >= 0 && p.smoother_kappa_margin < 0.5))
+    return fail("smoother_kappa_margin must be in [0, 0.5)");
+  if (!(p.path_spacing >= 0.05 && p.path_spacing <= 1.0))
+    return fail("path_spacing must be in [0.05, 1] m");
   if (!(p.lead_length >= 0 && p.lead_length <= 10)) return fail("lead_length must be in [0, 10] m");
-  if (!(p.collision_margin >= 0 && p.collision_margin <= 2)) return fail("collision_margin must be in [0, 2] m");
+  if (!(p.collision_margin >= 0 && p.collision_margin <= 2))
+    return fail("collision_margin must be in [0, 2] m");
   if (!(p.validation_margin >= 0 && p.validation_margin <= p.collision_margin + 1e-12))
     return fail("validation_margin must be in [0, collision_margin] m");
   if (!(p.tight_margin >= p.validation_margin && p.tight_margin <= p.collision_margin))
@@ -96,7 +124,8 @@ bool validate(const PlannerParams& p, std::string* error) {
     return fail("enclosure_erosion must be in [0, a quarter of the footprint's shorter side) m");
   if (!(p.normal_share > 0 && p.normal_share <= 1)) return fail("normal_share must be in (0, 1]");
   if (!(p.tight_step > 0 && p.tight_step <= 20)) return fail("tight_step must be in (0, 20] m");
-  if (!(p.max_heading_error > 0 && p.max_heading_error <= kPi)) return fail("max_heading_error must be in (0, pi] rad");
+  if (!(p.max_heading_error > 0 && p.max_heading_error <= kPi))
+    return fail("max_heading_error must be in (0, pi] rad");
   return true;
 }
 
@@ -110,10 +139,10 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
   params_error_.clear();
   const double kmax = params_.robot.kappa_max;
   const double ksearch = (1.0 - params_.kappa_margin) * kmax;
-  search_checker_ = std::make_shared<CollisionChecker>(map_, params_.robot.footprint,
-                                                       params_.collision_margin);
-  validation_checker_ = std::make_shared<CollisionChecker>(map_, params_.robot.footprint,
-                                                           params_.validation_margin);
+  search_checker_ =
+      std::make_shared<CollisionChecker>(map_, params_.robot.footprint, params_.collision_margin);
+  validation_checker_ =
+      std::make_shared<CollisionChecker>(map_, params_.robot.footprint, params_.validation_margin);
   // Spacing of collision checks so that the inflation covers the footprint between two checks:
   // a footprint point moves at most (1 + r * kappa) per metre of arc, r the farthest corner.
   const Footprint& f = params_.robot.footprint;
@@ -137,8 +166,8 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
   // last search of a request runs without it, so it is off here when no retry follows.
   SearchParams normal = params_.search;
   if (!params_.tight_retry) normal.backward_after = 0;
-  search_ = std::make_unique<HybridAStar>(map_, search_checker_, normal, ksearch, check_step,
-                                          heuristic);
+  search_ =
+      std::make_unique<HybridAStar>(map_, search_checker_, normal, ksearch, check_step, heuristic);
   if (params_.tight_retry) {
     SearchParams tp = params_.search;
     tp.step = params_.tight_step;
@@ -175,7 +204,6 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
       // prove anything: only the larger recheck can add a verdict.
       tp.enclosure_check_after = 0;
       final_search_ = make(params_.final_margin, tp, &final_checker_);
-
     }
   }
   SmootherParams sp = params_.smoother;
@@ -223,8 +251,9 @@ Path to_path(const std::vector<Point2>& pts, const Pose2D& start, const Pose2D& 
 SearchResult Planner::run_search(int stage, const Pose2D& start, const Pose2D& goal,
                                  std::chrono::steady_clock::time_point deadline,
                                  const CancelFn& cancel, std::vector<ArcSegment>* segs) {
-  const CollisionChecker& checker =
-      stage == 0 ? *search_checker_ : stage == 1 ? *tight_checker_ : *final_checker_;
+  const CollisionChecker& checker = stage == 0   ? *search_checker_
+                                    : stage == 1 ? *tight_checker_
+                                                 : *final_checker_;
   HybridAStar& search = stage == 0 ? *search_ : stage == 1 ? *tight_search_ : *final_search_;
   // Straight lead-in and lead-out where they fit: the first and last segments then point
   // exactly along the start and goal headings.
@@ -284,10 +313,9 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
   }
 
   const auto deadline =
-      t0 + std::chrono::duration_cast<clock::duration>(
-               std::chrono::duration<double>(
-                   time_budget > 0 && std::isfinite(time_budget) ? std::min(time_budget, 3600.0)
-                                                                 : params_.search.time_budget));
+      t0 + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(
+               time_budget > 0 && std::isfinite(time_budget) ? std::min(time_budget, 3600.0)
+                                                             : params_.search.time_budget));
   std::vector<ArcSegment> segs;
   const int stages = !tight_search_ ? 1 : final_search_ ? 3 : 2;
   // Search k but the last may run for share * (1 - share)^k of the budget (share = normal_share:
@@ -302,8 +330,7 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
   SearchResult sr = run_search(0, start, goal, stage_deadline(0), cancel, &segs);
   static const char* const kStageName[3] = {"", "tight retry", "final retry"};
   for (int stage = 1; stage < stages; ++stage) {
-    const bool retry = sr.status == SearchStatus::kNoPath ||
-                       sr.status == SearchStatus::kTimeout ||
+    const bool retry = sr.status == SearchStatus::kNoPath || sr.status == SearchStatus::kTimeout ||
                        sr.status == SearchStatus::kExpansionLimit;
     // A retry's enclosure verdict used the eroded footprint, looser than any later retry's
     // margin: the final retry would only repeat it.

@@ -82,7 +82,8 @@ ReachabilityCertifier::ReachabilityCertifier(std::shared_ptr<const MapContext> m
   // pose, along and across the heading: half the cell plus half a heading cell times the
   // farthest point's distance; a hair more so that a touching eroded footprint (a collision for
   // the checker) cannot hide a free pose.
-  const double far = std::hypot(0.5 * f.length + 0.5 * p_.cell, 0.5 * f.width + 0.5 * p_.cell_across);
+  const double far =
+      std::hypot(0.5 * f.length + 0.5 * p_.cell, 0.5 * f.width + 0.5 * p_.cell_across);
   erosion_along_ = 0.5 * p_.cell + 0.5 * dtheta_ * far + 1e-6;
   erosion_ = 0.5 * p_.cell_across + 0.5 * dtheta_ * far + 1e-6;
   Footprint e = f;
@@ -104,8 +105,8 @@ std::chrono::steady_clock::time_point ReachabilityCertifier::deadline_from_now()
 
 std::uint64_t ReachabilityCertifier::key(const CertificateCell& c) const {
   constexpr std::int64_t kOff = std::int64_t{1} << 25;
-  return (static_cast<std::uint64_t>(c.k) << 52) |
-         (static_cast<std::uint64_t>(c.iu + kOff) << 26) | static_cast<std::uint64_t>(c.iv + kOff);
+  return (static_cast<std::uint64_t>(c.k) << 52) | (static_cast<std::uint64_t>(c.iu + kOff) << 26) |
+         static_cast<std::uint64_t>(c.iv + kOff);
 }
 
 Point2 ReachabilityCertifier::centre(const CertificateCell& c) const {
@@ -145,8 +146,10 @@ bool ReachabilityCertifier::possibly_free(const CertificateCell& c) const {
   return eroded_->pose_free_cs(m.x - a * cs, m.y - a * sn, cs, sn);
 }
 
-std::vector<ReachabilityCertifier::OffsetBox> ReachabilityCertifier::make_boxes(
-    int dir, double min_len, double max_len, bool exact) const {
+std::vector<ReachabilityCertifier::OffsetBox> ReachabilityCertifier::make_boxes(int dir,
+                                                                                double min_len,
+                                                                                double max_len,
+                                                                                bool exact) const {
   const double kappa = robot_.kappa_max;
   const double a = robot_.footprint.center_offset();
   max_len = std::min(max_len, p_.step);
@@ -185,8 +188,7 @@ std::vector<ReachabilityCertifier::OffsetBox> ReachabilityCertifier::make_boxes(
         const double hi = std::min(kappa * s, psi_hi + kappa * (L - s));
         const double lo = std::max(-kappa * s, psi_lo - kappa * (L - s));
         const double far = std::min(0.5 * kPi, std::max(std::abs(hi), std::abs(lo)) + wiggle);
-        const double near =
-            std::max(0.0, (lo > 0.0 ? lo : (hi < 0.0 ? -hi : 0.0)) - wiggle);
+        const double near = std::max(0.0, (lo > 0.0 ? lo : (hi < 0.0 ? -hi : 0.0)) - wiggle);
         f_lo += ds * std::cos(far);
         f_hi += ds * std::cos(near);
       }
@@ -237,7 +239,7 @@ void ReachabilityCertifier::expand(const CertificateCell& c, const std::vector<O
   const double th = c.k * dtheta_;
   // Cell centre relative to the map origin, in the cell's own (heading) frame.
   const double cu = (c.iu + 0.5) * hu, cv = (c.iv + 0.5) * hv;
-    for (const OffsetBox& b : boxes) {
+  for (const OffsetBox& b : boxes) {
     // In the source cell's frame the neighbour's centre lies in S = cell centre + g-box, grown
     // by the source cell (half hu along, half hv across) and by the pose's heading spread
     // (half a heading cell times |g|).
@@ -259,8 +261,10 @@ void ReachabilityCertifier::expand(const CertificateCell& c, const std::vector<O
       vlo = std::min(vlo, vn);
       vhi = std::max(vhi, vn);
     }
-    const int i0 = static_cast<int>(std::floor(ulo / hu)), i1 = static_cast<int>(std::floor(uhi / hu));
-    const int j0 = static_cast<int>(std::floor(vlo / hv)), j1 = static_cast<int>(std::floor(vhi / hv));
+    const int i0 = static_cast<int>(std::floor(ulo / hu)),
+              i1 = static_cast<int>(std::floor(uhi / hu));
+    const int j0 = static_cast<int>(std::floor(vlo / hv)),
+              j1 = static_cast<int>(std::floor(vhi / hv));
     // Separating axes of S (the source frame): a neighbour cell's half extents there.
     const double ru = 0.5 * hu * std::abs(dc) + 0.5 * hv * std::abs(ds);
     const double rv = 0.5 * hu * std::abs(ds) + 0.5 * hv * std::abs(dc);
@@ -278,7 +282,7 @@ void ReachabilityCertifier::expand(const CertificateCell& c, const std::vector<O
 }
 
 std::vector<CertificateCell> ReachabilityCertifier::one_step_cells(const CertificateCell& end,
-                                                                  int dir) const {
+                                                                   int dir) const {
   std::vector<CertificateCell> cand{end}, out;
   neighbours(end, dir, 0.0, p_.step, &cand);
   CellTable seen;
@@ -291,14 +295,15 @@ std::vector<CertificateCell> ReachabilityCertifier::one_step_cells(const Certifi
   return out;
 }
 
-ReachabilityCertifier::CellTable ReachabilityCertifier::table_of(const std::vector<CertificateCell>& cells) const {
+ReachabilityCertifier::CellTable ReachabilityCertifier::table_of(
+    const std::vector<CertificateCell>& cells) const {
   CellTable t;
   for (const CertificateCell& c : cells) t.put(key(c), kVisited);
   return t;
 }
 
-bool ReachabilityCertifier::grow(Flood* f, const CertificateCell& c, int dir,
-                                 const CellTable& stop, std::vector<CertificateCell>* fresh) const {
+bool ReachabilityCertifier::grow(Flood* f, const CertificateCell& c, int dir, const CellTable& stop,
+                                 std::vector<CertificateCell>* fresh) const {
   f->scratch.clear();
   step_neighbours(c, dir, &f->scratch);
   for (const CertificateCell& n : f->scratch) {
@@ -392,8 +397,9 @@ CertificateResult ReachabilityCertifier::certify(const Pose2D& start, const Pose
     if (!grew) break;
   }
   res.cells = fl[0].queue.size() + fl[1].queue.size();
-  res.reason = out_of_budget ? "no proof: budget exhausted (" + std::to_string(res.cells) + " cells)"
-                             : "no proof: the abstraction connects start and goal";
+  res.reason = out_of_budget
+                   ? "no proof: budget exhausted (" + std::to_string(res.cells) + " cells)"
+                   : "no proof: the abstraction connects start and goal";
   return res;
 }
 

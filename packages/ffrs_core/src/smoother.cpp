@@ -23,10 +23,14 @@ const char* to_string(SmootherMode mode) {
 
 const char* to_string(SmootherStop stop) {
   switch (stop) {
-    case SmootherStop::kIterations: return "iterations";
-    case SmootherStop::kAverageCurvatureRose: return "average_curvature_rose";
-    case SmootherStop::kCurvatureExceeded: return "curvature_exceeded";
-    case SmootherStop::kConverged: return "converged";
+    case SmootherStop::kIterations:
+      return "iterations";
+    case SmootherStop::kAverageCurvatureRose:
+      return "average_curvature_rose";
+    case SmootherStop::kCurvatureExceeded:
+      return "curvature_exceeded";
+    case SmootherStop::kConverged:
+      return "converged";
   }
   return "?";
 }
@@ -151,7 +155,8 @@ void Smoother::gradient(const std::vector<Point2>& x, std::vector<Point2>* gout)
             const double u = (published ? -1.0 : 1.0) / la * ddphi;
             const Point2 ua = scale(a, 1.0 / la);  // d|dx_i| / dx_i
             const double sterm = dphi / (la * la);
-            const Point2 k_i = {u * (-p1.x - p2.x) - sterm * ua.x, u * (-p1.y - p2.y) - sterm * ua.y};
+            const Point2 k_i = {u * (-p1.x - p2.x) - sterm * ua.x,
+                                u * (-p1.y - p2.y) - sterm * ua.y};
             const Point2 k_im1 = {u * p2.x + sterm * ua.x, u * p2.y + sterm * ua.y};
             const Point2 k_ip1 = {u * p1.x, u * p1.y};
             const double w = 2.0 * p_.w_curvature * (kap - p_.kappa_max);

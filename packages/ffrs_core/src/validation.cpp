@@ -93,8 +93,8 @@ ValidationReport validate_path(const Path& path, const Pose2D& start, const Pose
   }
   if (r.over_kappa_points > 0) {
     std::ostringstream os;
-    os << r.over_kappa_points << " points exceed the maximum curvature " << vp.kappa_max
-       << " (max " << std::max(r.max_kappa, r.max_menger) << ")";
+    os << r.over_kappa_points << " points exceed the maximum curvature " << vp.kappa_max << " (max "
+       << std::max(r.max_kappa, r.max_menger) << ")";
     fail(os.str());
   }
   r.start_heading_error = std::abs(

@@ -88,8 +88,8 @@ TEST(CollisionChecker, AgreesWithDenseSampling) {
     if (exact && !dense) ++disagreements;
     if (!exact && dense) {
       // Must be a near-touch: shrinking by 3 cm must free it.
-      const CollisionChecker shrunk(ctx, Footprint{f.length - 0.06, f.width - 0.06,
-                                                   f.rear_overhang - 0.03}, 0.0);
+      const CollisionChecker shrunk(
+          ctx, Footprint{f.length - 0.06, f.width - 0.06, f.rear_overhang - 0.03}, 0.0);
       if (shrunk.pose_free(x, y, yaw)) continue;
       ++disagreements;
     }

@@ -66,7 +66,8 @@ TEST(HybridAStar, PrimitivesFollowTheConfiguredRadius) {
 
 TEST(HybridAStar, EnclosedStartIsNoPath) {
   // The start sits in a closed box.
-  Fixture f(test::make_grid(60, 60, 1.0, {{5, 25, 5, 5}, {5, 25, 25, 25}, {5, 5, 5, 25}, {25, 25, 5, 25}}));
+  Fixture f(test::make_grid(60, 60, 1.0,
+                            {{5, 25, 5, 5}, {5, 25, 25, 25}, {5, 5, 5, 25}, {25, 25, 5, 25}}));
   const auto r = f.search->search({15, 15, 0}, {45, 45, 0}, Clock::now() + std::chrono::seconds(5));
   EXPECT_EQ(r.status, SearchStatus::kNoPath);
   EXPECT_FALSE(r.reason.empty());
@@ -78,7 +79,8 @@ TEST(HybridAStar, GoalFacingAWallAtItsBackIsNoPathQuickly) {
   sp.enclosure_check_after = 50;
   Fixture f(test::make_grid(80, 60, 1.0, {{0, 79, 0, 1}}), 0.19, sp);
   const auto t0 = Clock::now();
-  const auto r = f.search->search({40, 40, 0}, {40, 3.3, kPi / 2}, Clock::now() + std::chrono::seconds(5));
+  const auto r =
+      f.search->search({40, 40, 0}, {40, 3.3, kPi / 2}, Clock::now() + std::chrono::seconds(5));
   EXPECT_EQ(r.status, SearchStatus::kNoPath);
   EXPECT_NE(r.reason.find("enclosed"), std::string::npos) << r.reason;
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 2.0);
@@ -94,7 +96,8 @@ TEST(HybridAStar, TimeBudgetIsHonoured) {
   sp.enclosure_check_after = 0;
   sp.backward_after = 0;
   Fixture f(wall_at_bottom(), 0.19, sp);
-  const auto r = f.search->search(kFarStart, kGoalBackToWall, Clock::now() + std::chrono::milliseconds(50));
+  const auto r =
+      f.search->search(kFarStart, kGoalBackToWall, Clock::now() + std::chrono::milliseconds(50));
   EXPECT_EQ(r.status, SearchStatus::kTimeout);
 }
 
@@ -107,7 +110,8 @@ TEST(HybridAStar, ClosedBackwardReachabilityEndsTheSearchAtOnce) {
   sp.backward_after = 50;
   Fixture f(wall_at_bottom(), 0.19, sp);
   const auto t0 = Clock::now();
-  const auto r = f.search->search(kFarStart, kGoalBackToWall, Clock::now() + std::chrono::seconds(20));
+  const auto r =
+      f.search->search(kFarStart, kGoalBackToWall, Clock::now() + std::chrono::seconds(20));
   EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.reason;
   EXPECT_NE(r.reason.find("search margin"), std::string::npos) << r.reason;
   EXPECT_LT(r.expansions, 100u);
@@ -122,7 +126,8 @@ TEST(HybridAStar, OpenBackwardReachabilityKeepsTheSearchGoing) {
   sp.backward_after = 20;
   sp.backward_budget = 2000;
   Fixture f(test::make_grid(80, 60, 1.0, {{38, 41, 0, 40}}), 0.19, sp);
-  const auto r = f.search->search({10, 10, 0}, {70, 10, -kPi / 2}, Clock::now() + std::chrono::seconds(5));
+  const auto r =
+      f.search->search({10, 10, 0}, {70, 10, -kPi / 2}, Clock::now() + std::chrono::seconds(5));
   ASSERT_EQ(r.status, SearchStatus::kOk) << r.reason;
   EXPECT_EQ(r.backward_bins, 2000u);
 }
@@ -170,8 +175,8 @@ TEST(HybridAStar, ShortcutsUseTheSearchRadiusWhereGentleArcsDoNotFit) {
   const Pose2D s{6, 10, 0}, goal{6, 22, kPi};
   auto free_word = [&](const DubinsPath& d) {
     const auto word = d.segments();
-    const Path p = sample_segments(s, {word.begin(), word.end()},
-                                   static_cast<int>(d.length() / 0.05) + 1);
+    const Path p =
+        sample_segments(s, {word.begin(), word.end()}, static_cast<int>(d.length() / 0.05) + 1);
     for (const auto& q : p)
       if (!a.checker->pose_free(q)) return false;
     return true;
@@ -179,7 +184,8 @@ TEST(HybridAStar, ShortcutsUseTheSearchRadiusWhereGentleArcsDoNotFit) {
   std::array<DubinsPath, 6> words{};
   int n = dubins_all(s, goal, 2.0 / 0.19, &words);
   ASSERT_GT(n, 0);
-  for (int k = 0; k < n; ++k) EXPECT_FALSE(free_word(words[k])) << "gentle word " << k << " is free";
+  for (int k = 0; k < n; ++k)
+    EXPECT_FALSE(free_word(words[k])) << "gentle word " << k << " is free";
   n = dubins_all(s, goal, 1.0 / 0.19, &words);
   double direct = -1.0;
   for (int k = 0; k < n && direct < 0; ++k)
@@ -222,10 +228,12 @@ namespace {
 TEST(HybridAStar, DisconnectedAreasAreRejectedWithoutFloodingTheMap) {
   // A 2 km x 1 km map; the start sits in a walled 30 m box. The verdict must not cost a flood
   // of the goal's (huge) free area.
-  Fixture f(test::make_grid(2000, 1000, 1.0, {{100, 130, 100, 100}, {100, 130, 130, 130},
-                                              {100, 100, 100, 130}, {130, 130, 100, 130}}));
+  Fixture f(test::make_grid(
+      2000, 1000, 1.0,
+      {{100, 130, 100, 100}, {100, 130, 130, 130}, {100, 100, 100, 130}, {130, 130, 100, 130}}));
   const auto t0 = Clock::now();
-  const auto r = f.search->search({115, 115, 0}, {1500, 800, 0}, Clock::now() + std::chrono::seconds(5));
+  const auto r =
+      f.search->search({115, 115, 0}, {1500, 800, 0}, Clock::now() + std::chrono::seconds(5));
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_EQ(r.status, SearchStatus::kNoPath);
   EXPECT_NE(r.reason.find("different free areas"), std::string::npos) << r.reason;

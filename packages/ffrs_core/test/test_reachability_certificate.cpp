@@ -1,5 +1,3 @@
-#include "ffrs_core/reachability_certificate.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,6 +5,7 @@
 
 #include "ffrs_core/dubins.hpp"
 #include "ffrs_core/planner.hpp"
+#include "ffrs_core/reachability_certificate.hpp"
 #include "test_util.hpp"
 
 namespace ffrs {
@@ -163,7 +162,8 @@ TEST(ReachabilityCertificate, ProvesOnlyTheGapTheRobotCannotPass) {
         test::make_grid(240, 120, 0.1, {{120, 129, 0, lo - 1}, {120, 129, hi, 119}}));
     ReachabilityCertifier cert(ctx, robot(), coarse());
     const CertificateResult c = cert.certify({4, 6.0, 0}, {20, 6.0, 0});
-    EXPECT_EQ(c.verdict, gap == 21 ? CertificateVerdict::kNotProven : CertificateVerdict::kUnreachable)
+    EXPECT_EQ(c.verdict,
+              gap == 21 ? CertificateVerdict::kNotProven : CertificateVerdict::kUnreachable)
         << gap << ": " << c.reason;
   }
 }

@@ -13,7 +13,8 @@ namespace {
 
 double polyline_length(const std::vector<Point2>& p) {
   double l = 0;
-  for (std::size_t i = 1; i < p.size(); ++i) l += std::hypot(p[i].x - p[i - 1].x, p[i].y - p[i - 1].y);
+  for (std::size_t i = 1; i < p.size(); ++i)
+    l += std::hypot(p[i].x - p[i - 1].x, p[i].y - p[i - 1].y);
   return l;
 }
 double max_of(const std::vector<double>& v) {
@@ -26,7 +27,8 @@ double max_of(const std::vector<double>& v) {
 std::vector<Point2> wiggly(std::mt19937& rng, int n) {
   std::uniform_real_distribution<double> u(-0.08, 0.08);
   std::vector<Point2> p;
-  for (int i = 0; i < n; ++i) p.push_back({10.123 + 0.5 * i, 20.0 + 2.0 * std::sin(0.3 * i) + u(rng)});
+  for (int i = 0; i < n; ++i)
+    p.push_back({10.123 + 0.5 * i, 20.0 + 2.0 * std::sin(0.3 * i) + u(rng)});
   return p;
 }
 
@@ -154,7 +156,8 @@ std::vector<Point2> loop_path() {
   }
   const Point2 e = p.back();
   const double th = -kPi / 2 + ds * m / r + kPi / 2;
-  for (int i = 1; i <= 20; ++i) p.push_back({e.x + 0.5 * i * std::cos(th), e.y + 0.5 * i * std::sin(th)});
+  for (int i = 1; i <= 20; ++i)
+    p.push_back({e.x + 0.5 * i * std::cos(th), e.y + 0.5 * i * std::sin(th)});
   return p;
 }
 

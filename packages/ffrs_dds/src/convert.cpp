@@ -60,8 +60,7 @@ std::optional<GridMap> grid_from_msg(const nav_msgs_msg_dds__OccupancyGrid_& msg
   }
   std::string gerr;
   auto g = GridMap::create(static_cast<int>(w), static_cast<int>(h), info.resolution,
-                           {o.position.x, o.position.y}, std::move(cells), &gerr,
-                           limits.max_cells);
+                           {o.position.x, o.position.y}, std::move(cells), &gerr, limits.max_cells);
   if (!g) return fail(gerr);
   return g;
 }
@@ -168,8 +167,8 @@ std::optional<PlanRequestFields> request_from_msg(const ffrs_msgs_msg_dds__PlanR
     if (len > kMaxIdLength) {
       // Answered under shortened ids: echoing megabytes would be the bomb itself.
       *rej = {clip_text(m.request_id), clip_text(m.robot_id),
-              std::string(field) + " is " + std::to_string(len) +
-                  " bytes long, the limit is " + std::to_string(kMaxIdLength)};
+              std::string(field) + " is " + std::to_string(len) + " bytes long, the limit is " +
+                  std::to_string(kMaxIdLength)};
       return std::nullopt;
     }
   }
@@ -226,9 +225,11 @@ std::optional<MissionFields> mission_from_msg(const ffrs_msgs_msg_dds__Mission_&
     f.water_source_has_heading = true;
     f.water_source_yaw = src->yaw;
   }
-  const std::pair<const char*, double> numbers[] = {
-      {"hose_length", m.hose_length}, {"gap_min", m.gap_min}, {"gap_max", m.gap_max},
-      {"shooter_speed", m.shooter_speed}, {"hose_speed", m.hose_speed}};
+  const std::pair<const char*, double> numbers[] = {{"hose_length", m.hose_length},
+                                                    {"gap_min", m.gap_min},
+                                                    {"gap_max", m.gap_max},
+                                                    {"shooter_speed", m.shooter_speed},
+                                                    {"hose_speed", m.hose_speed}};
   for (const auto& [name, v] : numbers)
     if (!std::isfinite(v) || v < 0)
       return fail(std::string(name) + " must be finite and >= 0 (0: the default)");

@@ -16,11 +16,16 @@ dds_entity_t check(dds_entity_t rc, const std::string& what) {
 QosSpec default_qos(Profile p) {
   switch (p) {
     case Profile::kMap:
-    case Profile::kPlan: return {true, true, 1};
-    case Profile::kCommand: return {true, false, 1000};
-    case Profile::kStatus: return {true, true, 1000};
-    case Profile::kGoal: return {true, false, 10};
-    case Profile::kPose: return {true, false, 1};
+    case Profile::kPlan:
+      return {true, true, 1};
+    case Profile::kCommand:
+      return {true, false, 1000};
+    case Profile::kStatus:
+      return {true, true, 1000};
+    case Profile::kGoal:
+      return {true, false, 10};
+    case Profile::kPose:
+      return {true, false, 1};
   }
   return {};
 }
@@ -31,8 +36,8 @@ Qos make_qos(const QosSpec& spec) {
     dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   else
     dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
-  dds_qset_durability(q.get(), spec.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                                    : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(
+      q.get(), spec.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, spec.depth < 1 ? 1 : spec.depth);
   return q;
 }

@@ -9,10 +9,10 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cmath>
-#include <cstring>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -20,9 +20,9 @@
 
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
-#include "ffrs_io/proc_status.hpp"
 #include "ffrs_io/map_io.hpp"
 #include "ffrs_io/problem_io.hpp"
+#include "ffrs_io/proc_status.hpp"
 #include "ffrs_msgs/msg/PlanRequest.h"
 #include "ffrs_msgs/msg/PlanStatus.h"
 #include "nav_msgs/msg/OccupancyGrid.h"
@@ -31,7 +31,6 @@
 extern char** environ;
 
 namespace {
-
 
 double pct(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -87,8 +86,8 @@ int main(int argc, char** argv) {
                                        ros_topic(prefix, "ffrs/plan_status"), Profile::kStatus);
     const dds_entity_t path_r =
         p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, "plan"), Profile::kPlan);
-    const dds_entity_t map_w = p.writer(&nav_msgs_msg_dds__OccupancyGrid__desc,
-                                        ros_topic(prefix, "map"), Profile::kMap);
+    const dds_entity_t map_w =
+        p.writer(&nav_msgs_msg_dds__OccupancyGrid__desc, ros_topic(prefix, "map"), Profile::kMap);
     const dds_entity_t req_w = p.writer(&ffrs_msgs_msg_dds__PlanRequest__desc,
                                         ros_topic(prefix, "ffrs/plan_request"), Profile::kCommand);
     if (!ffrs::dds::wait_for_writers(st_r, 1, 20) || !ffrs::dds::wait_for_readers(req_w, 1, 20) ||
@@ -178,9 +177,9 @@ int main(int argc, char** argv) {
           if (!got) std::this_thread::sleep_for(std::chrono::microseconds(200));
         }
         if (got)
-          path_lat.push_back(std::chrono::duration<double, std::milli>(
-                                 std::chrono::steady_clock::now() - t0)
-                                 .count());
+          path_lat.push_back(
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count());
         else
           ++lost;
       }

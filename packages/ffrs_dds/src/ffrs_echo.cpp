@@ -24,9 +24,9 @@ int main(int argc, char** argv) {
   using ffrs::dds::Profile;
   try {
     ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain), security);
-    const dds_entity_t st = p.reader(&ffrs_msgs_msg_dds__PlanStatus__desc,
-                                     ffrs::dds::ros_topic(prefix, "ffrs/plan_status"),
-                                     Profile::kStatus);
+    const dds_entity_t st =
+        p.reader(&ffrs_msgs_msg_dds__PlanStatus__desc,
+                 ffrs::dds::ros_topic(prefix, "ffrs/plan_status"), Profile::kStatus);
     const dds_entity_t pa = p.reader(&nav_msgs_msg_dds__Path__desc,
                                      ffrs::dds::ros_topic(prefix, "plan"), Profile::kPlan);
     const dds_entity_t ws = ffrs::dds::check(dds_create_waitset(p.get()), "waitset");

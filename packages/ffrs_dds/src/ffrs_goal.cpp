@@ -12,8 +12,8 @@
 #include <tuple>
 #include <vector>
 
-#include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/cli_security.hpp"
+#include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_io/pose_text.hpp"
 #include "ffrs_msgs/msg/PlanRequest.h"
@@ -88,8 +88,7 @@ int main(int argc, char** argv) {
   try {
     ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain), security);
     const dds_entity_t status_r = p.reader(&ffrs_msgs_msg_dds__PlanStatus__desc,
-                                           ros_topic(prefix, "ffrs/plan_status"),
-                                           Profile::kStatus);
+                                           ros_topic(prefix, "ffrs/plan_status"), Profile::kStatus);
     const dds_entity_t path_r =
         p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, "plan"), Profile::kPlan);
     if (!ffrs::dds::wait_for_writers(status_r, 1, timeout)) {
@@ -152,10 +151,12 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto end = t0 + std::chrono::duration<double>(timeout);
     const dds_entity_t ws = ffrs::dds::check(dds_create_waitset(p.get()), "waitset");
-    const dds_entity_t rc = ffrs::dds::check(dds_create_readcondition(status_r, DDS_ANY_STATE), "rc");
+    const dds_entity_t rc =
+        ffrs::dds::check(dds_create_readcondition(status_r, DDS_ANY_STATE), "rc");
     dds_waitset_attach(ws, rc, 0);
     while (std::chrono::steady_clock::now() < end) {
-      const double left = std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+      const double left =
+          std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
       dds_waitset_wait(ws, nullptr, 0, DDS_SECS(std::min(0.2, std::max(0.0, left))));
       void* samples[16] = {};
       dds_sample_info_t infos[16];
@@ -165,11 +166,12 @@ int main(int argc, char** argv) {
         const auto* st = static_cast<const ffrs_msgs_msg_dds__PlanStatus_*>(samples[i]);
         if (!st->request_id || request_id != st->request_id) continue;
         const double wait_ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
         std::printf("request: %s\nstatus: %s\n", request_id.c_str(), st->status_name);
         if (st->reason && st->reason[0]) std::printf("reason: %s\n", st->reason);
-        std::printf("length: %.2f m\npoints: %u\nmax curvature: %.4f 1/m\n", st->length,
-                    st->points, st->max_curvature);
+        std::printf("length: %.2f m\npoints: %u\nmax curvature: %.4f 1/m\n", st->length, st->points,
+                    st->max_curvature);
         std::printf("time: planner %.2f ms (search %.2f ms), goal to status %.2f ms\n",
                     st->total_ms, st->search_ms, wait_ms);
         const bool ok = st->status == 0;
@@ -198,9 +200,8 @@ int main(int argc, char** argv) {
                   std::string e;
                   const auto pose = ffrs::dds::pose_from_msg(path->poses._buffer[j].pose, &e);
                   char line[128];
-                  std::snprintf(line, sizeof line, "%u,%.6f,%.6f,%.9f\n", j,
-                                pose ? pose->x : NAN, pose ? pose->y : NAN,
-                                pose ? pose->yaw : NAN);
+                  std::snprintf(line, sizeof line, "%u,%.6f,%.6f,%.9f\n", j, pose ? pose->x : NAN,
+                                pose ? pose->y : NAN, pose ? pose->yaw : NAN);
                   f << line;
                 }
               }

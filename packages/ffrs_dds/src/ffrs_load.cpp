@@ -32,8 +32,8 @@
 #include "ffrs_core/collision_checker.hpp"
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
-#include "ffrs_io/proc_status.hpp"
 #include "ffrs_io/map_io.hpp"
+#include "ffrs_io/proc_status.hpp"
 #include "ffrs_msgs/msg/PlanRequest.h"
 #include "ffrs_msgs/msg/PlanStatus.h"
 #include "nav_msgs/msg/OccupancyGrid.h"
@@ -43,7 +43,6 @@ extern char** environ;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
 
 bool alive(pid_t pid, bool child) {
   if (child) {

@@ -5,8 +5,8 @@
 #include <csignal>
 #include <cstdio>
 
-#include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/cli_security.hpp"
+#include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_io/map_io.hpp"
 #include "nav_msgs/msg/OccupancyGrid.h"

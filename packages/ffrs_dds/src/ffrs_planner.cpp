@@ -9,11 +9,13 @@
 
 namespace {
 void usage() {
-  std::fprintf(stderr,
-               "usage: ffrs_planner [--config FILE.yaml] [--profile VEHICLE.yaml] [--domain N] [--prefix P]\n"
-               "                    [--robot ID]\n"
-               "  Plans paths for goals and plan requests received over DDS (ROS 2 topics).\n"
-               "  Keep DDS on loopback for tests: CYCLONEDDS_URI=file://.../cyclonedds-loopback.xml\n");
+  std::fprintf(
+      stderr,
+      "usage: ffrs_planner [--config FILE.yaml] [--profile VEHICLE.yaml] [--domain N] [--prefix "
+      "P]\n"
+      "                    [--robot ID]\n"
+      "  Plans paths for goals and plan requests received over DDS (ROS 2 topics).\n"
+      "  Keep DDS on loopback for tests: CYCLONEDDS_URI=file://.../cyclonedds-loopback.xml\n");
 }
 }  // namespace
 
@@ -30,11 +32,16 @@ int main(int argc, char** argv) {
       }
       *out = argv[++i];
     };
-    if (a == "--config") value(&config_path);
-    else if (a == "--profile") value(&profile_path);
-    else if (a == "--domain") value(&domain);
-    else if (a == "--prefix") value(&prefix);
-    else if (a == "--robot") value(&robot);
+    if (a == "--config")
+      value(&config_path);
+    else if (a == "--profile")
+      value(&profile_path);
+    else if (a == "--domain")
+      value(&domain);
+    else if (a == "--prefix")
+      value(&prefix);
+    else if (a == "--robot")
+      value(&robot);
     else if (a == "-h" || a == "--help") {
       usage();
       return 0;

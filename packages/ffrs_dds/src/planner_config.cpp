@@ -1,14 +1,14 @@
 #include "ffrs_dds/planner_config.hpp"
 
-#include "ffrs_dds/yaml_fields.hpp"
-#include "ffrs_io/vehicle_profile.hpp"
-
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
+
+#include "ffrs_dds/yaml_fields.hpp"
+#include "ffrs_io/vehicle_profile.hpp"
 
 namespace ffrs::dds {
 using namespace yaml;
@@ -17,12 +17,11 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
                           std::string* error) {
   std::string err;
   double max_memory_mib = static_cast<double>(cfg->map_limits.max_memory) / (1 << 20);
-  std::string pose_type = cfg->robot_pose_type == PoseType::kPoseStamped
-                              ? "PoseStamped"
-                              : "PoseWithCovarianceStamped";
+  std::string pose_type =
+      cfg->robot_pose_type == PoseType::kPoseStamped ? "PoseStamped" : "PoseWithCovarianceStamped";
   io::PlannerParamFields params(&cfg->planner);
-  const std::map<std::string, Setter> security_fields{
-      {"keystore", text(&cfg->security.keystore)}, {"identity", text(&cfg->security.identity)}};
+  const std::map<std::string, Setter> security_fields{{"keystore", text(&cfg->security.keystore)},
+                                                      {"identity", text(&cfg->security.identity)}};
   const std::map<std::string, Setter> dds_fields{{"domain_id", number(&cfg->domain_id)},
                                                  {"topic_prefix", text(&cfg->topic_prefix)},
                                                  {"security", section(&security_fields)}};
@@ -48,12 +47,10 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
       {"max_cells", number(&cfg->map_limits.max_cells)},
       {"occupied_threshold", number(&cfg->map_limits.occupied_threshold)},
       {"max_memory_mib", number(&max_memory_mib)}};
-  const std::map<std::string, Setter> top{{"dds", section(&dds_fields)},
-                                          {"topics", section(&topic_fields)},
-                                          {"qos", section(&qos_fields)},
-                                          {"robot", section(&robot_fields)},
-                                          {"map_limits", section(&limit_fields)},
-                                          {"planner", section(&params.planner)}};
+  const std::map<std::string, Setter> top{
+      {"dds", section(&dds_fields)},          {"topics", section(&topic_fields)},
+      {"qos", section(&qos_fields)},          {"robot", section(&robot_fields)},
+      {"map_limits", section(&limit_fields)}, {"planner", section(&params.planner)}};
   try {
     const YAML::Node root = YAML::Load(yaml_text);
     if (root.IsNull()) return true;  // empty file: defaults
@@ -114,7 +111,8 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
 
 bool load_planner_config(const std::string& path, PlannerNodeConfig* cfg, std::string* error) {
   return load_file(
-      path, [cfg](const std::string& text, std::string* err) {
+      path,
+      [cfg](const std::string& text, std::string* err) {
         return parse_planner_config(text, cfg, err);
       },
       error);

@@ -18,35 +18,58 @@ namespace ffrs::dds {
 
 const char* to_string(StatusCode c) {
   switch (c) {
-    case StatusCode::kOk: return "ok";
-    case StatusCode::kInvalidInput: return "invalid_input";
-    case StatusCode::kStartOutsideMap: return "start_outside_map";
-    case StatusCode::kGoalOutsideMap: return "goal_outside_map";
-    case StatusCode::kStartInCollision: return "start_in_collision";
-    case StatusCode::kGoalInCollision: return "goal_in_collision";
-    case StatusCode::kNoPath: return "no_path";
-    case StatusCode::kTimeout: return "timeout";
-    case StatusCode::kInvalidPath: return "invalid_path";
-    case StatusCode::kSuperseded: return "superseded";
-    case StatusCode::kNoMap: return "no_map";
-    case StatusCode::kBadMap: return "bad_map";
-    case StatusCode::kAccepted: return "accepted";
+    case StatusCode::kOk:
+      return "ok";
+    case StatusCode::kInvalidInput:
+      return "invalid_input";
+    case StatusCode::kStartOutsideMap:
+      return "start_outside_map";
+    case StatusCode::kGoalOutsideMap:
+      return "goal_outside_map";
+    case StatusCode::kStartInCollision:
+      return "start_in_collision";
+    case StatusCode::kGoalInCollision:
+      return "goal_in_collision";
+    case StatusCode::kNoPath:
+      return "no_path";
+    case StatusCode::kTimeout:
+      return "timeout";
+    case StatusCode::kInvalidPath:
+      return "invalid_path";
+    case StatusCode::kSuperseded:
+      return "superseded";
+    case StatusCode::kNoMap:
+      return "no_map";
+    case StatusCode::kBadMap:
+      return "bad_map";
+    case StatusCode::kAccepted:
+      return "accepted";
   }
   return "?";
 }
 
 StatusCode status_code(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kOk: return StatusCode::kOk;
-    case PlanStatus::kInvalidInput: return StatusCode::kInvalidInput;
-    case PlanStatus::kStartOutsideMap: return StatusCode::kStartOutsideMap;
-    case PlanStatus::kGoalOutsideMap: return StatusCode::kGoalOutsideMap;
-    case PlanStatus::kStartInCollision: return StatusCode::kStartInCollision;
-    case PlanStatus::kGoalInCollision: return StatusCode::kGoalInCollision;
-    case PlanStatus::kNoPath: return StatusCode::kNoPath;
-    case PlanStatus::kTimeout: return StatusCode::kTimeout;
-    case PlanStatus::kInvalidPath: return StatusCode::kInvalidPath;
-    case PlanStatus::kCancelled: return StatusCode::kSuperseded;
+    case PlanStatus::kOk:
+      return StatusCode::kOk;
+    case PlanStatus::kInvalidInput:
+      return StatusCode::kInvalidInput;
+    case PlanStatus::kStartOutsideMap:
+      return StatusCode::kStartOutsideMap;
+    case PlanStatus::kGoalOutsideMap:
+      return StatusCode::kGoalOutsideMap;
+    case PlanStatus::kStartInCollision:
+      return StatusCode::kStartInCollision;
+    case PlanStatus::kGoalInCollision:
+      return StatusCode::kGoalInCollision;
+    case PlanStatus::kNoPath:
+      return StatusCode::kNoPath;
+    case PlanStatus::kTimeout:
+      return StatusCode::kTimeout;
+    case PlanStatus::kInvalidPath:
+      return StatusCode::kInvalidPath;
+    case PlanStatus::kCancelled:
+      return StatusCode::kSuperseded;
   }
   return StatusCode::kInvalidInput;
 }
@@ -64,19 +87,18 @@ PlannerNode::PlannerNode(const PlannerNodeConfig& cfg)
                                     ros_topic(pre, cfg_.topics.map), cfg_.qos.map);
   goal_reader_ = participant_.reader(&geometry_msgs_msg_dds__PoseStamped__desc,
                                      ros_topic(pre, cfg_.topics.goal), cfg_.qos.goal);
-  pose_reader_ = participant_.reader(
-      cfg_.robot_pose_type == PoseType::kPoseStamped
-          ? &geometry_msgs_msg_dds__PoseStamped__desc
-          : &geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc,
-      ros_topic(pre, cfg_.topics.robot_pose), cfg_.qos.robot_pose);
-  request_reader_ = participant_.reader(&ffrs_msgs_msg_dds__PlanRequest__desc,
-                                        ros_topic(pre, cfg_.topics.plan_request),
-                                        cfg_.qos.plan_request);
+  pose_reader_ = participant_.reader(cfg_.robot_pose_type == PoseType::kPoseStamped
+                                         ? &geometry_msgs_msg_dds__PoseStamped__desc
+                                         : &geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc,
+                                     ros_topic(pre, cfg_.topics.robot_pose), cfg_.qos.robot_pose);
+  request_reader_ =
+      participant_.reader(&ffrs_msgs_msg_dds__PlanRequest__desc,
+                          ros_topic(pre, cfg_.topics.plan_request), cfg_.qos.plan_request);
   plan_writer_ = participant_.writer(&nav_msgs_msg_dds__Path__desc,
                                      ros_topic(pre, cfg_.topics.plan), cfg_.qos.plan);
-  status_writer_ = participant_.writer(&ffrs_msgs_msg_dds__PlanStatus__desc,
-                                       ros_topic(pre, cfg_.topics.plan_status),
-                                       cfg_.qos.plan_status);
+  status_writer_ =
+      participant_.writer(&ffrs_msgs_msg_dds__PlanStatus__desc,
+                          ros_topic(pre, cfg_.topics.plan_status), cfg_.qos.plan_status);
   waitset_ = check(dds_create_waitset(participant_.get()), "dds_create_waitset");
   guard_ = check(dds_create_guardcondition(participant_.get()), "dds_create_guardcondition");
   check(dds_waitset_attach(waitset_, guard_, 0), "attach guard");
@@ -121,8 +143,9 @@ void PlannerNode::take_maps() {
   take_each<nav_msgs_msg_dds__OccupancyGrid_>(map_reader_, [&](const auto& m) {
     std::string err;
     if (!frame_matches(m.header.frame_id, cfg_.frame_id)) {
-      publish_status("map", cfg_.robot_id, StatusCode::kBadMap,
-                     "map frame '" + clip_text(m.header.frame_id) + "' is not '" + cfg_.frame_id + "'");
+      publish_status(
+          "map", cfg_.robot_id, StatusCode::kBadMap,
+          "map frame '" + clip_text(m.header.frame_id) + "' is not '" + cfg_.frame_id + "'");
       return;
     }
     auto grid = grid_from_msg(m, cfg_.map_limits, &err);
@@ -157,7 +180,7 @@ void PlannerNode::take_poses() {
   };
   if (cfg_.robot_pose_type == PoseType::kPoseStamped) {
     take_each<geometry_msgs_msg_dds__PoseStamped_>(pose_reader_,
-                                                  [&](const auto& m) { use(m.header, m.pose); });
+                                                   [&](const auto& m) { use(m.header, m.pose); });
   } else {
     take_each<geometry_msgs_msg_dds__PoseWithCovarianceStamped_>(
         pose_reader_, [&](const auto& m) { use(m.header, m.pose.pose); });
@@ -194,10 +217,10 @@ void PlannerNode::take_requests() {
     RequestRejection rej;
     const auto f = request_from_msg(m, cfg_.frame_id, &rej);
     if (!f) {
-      publish_status(rej.request_id.empty() ? "request/" + std::to_string(++counter_)
-                                            : rej.request_id,
-                     rej.robot_id.empty() ? cfg_.robot_id : rej.robot_id,
-                     StatusCode::kInvalidInput, rej.reason);
+      publish_status(
+          rej.request_id.empty() ? "request/" + std::to_string(++counter_) : rej.request_id,
+          rej.robot_id.empty() ? cfg_.robot_id : rej.robot_id, StatusCode::kInvalidInput,
+          rej.reason);
       return;
     }
     Request rq;
@@ -236,8 +259,8 @@ bool PlannerNode::cancel_requested(const std::string& robot) {
     map_changed_ = true;
     return true;
   }
-  if (robot == cfg_.robot_id &&
-      any_unread<geometry_msgs_msg_dds__PoseStamped_>(goal_reader_, [](const auto&) { return true; }))
+  if (robot == cfg_.robot_id && any_unread<geometry_msgs_msg_dds__PoseStamped_>(
+                                    goal_reader_, [](const auto&) { return true; }))
     return true;
   return any_unread<ffrs_msgs_msg_dds__PlanRequest_>(request_reader_, [&](const auto& m) {
     return (str(m.robot_id).empty() ? cfg_.robot_id : str(m.robot_id)) == robot;
@@ -288,7 +311,8 @@ void PlannerNode::plan_one(const Request& rq) {
     // A map that arrived while planning (even after the last cancel poll of a short search)
     // invalidates the result: plan again on the new map.
     if ((r.status == PlanStatus::kCancelled && map_changed_) ||
-        any_unread<nav_msgs_msg_dds__OccupancyGrid_>(map_reader_, [](const auto&) { return true; })) {
+        any_unread<nav_msgs_msg_dds__OccupancyGrid_>(map_reader_,
+                                                     [](const auto&) { return true; })) {
       take_maps();
       if (!map_) return;
       continue;
@@ -318,9 +342,8 @@ void PlannerNode::plan_one(const Request& rq) {
   publish_status(rq.id, rq.robot, StatusCode::kTimeout, "the map kept changing while planning");
 }
 
-void PlannerNode::publish_status(const std::string& id, const std::string& robot,
-                                 StatusCode code, const std::string& reason,
-                                 const PlanResult* r) {
+void PlannerNode::publish_status(const std::string& id, const std::string& robot, StatusCode code,
+                                 const std::string& reason, const PlanResult* r) {
   ffrs_msgs_msg_dds__PlanStatus_ st{};
   int32_t sec;
   uint32_t nsec;
@@ -344,8 +367,8 @@ void PlannerNode::publish_status(const std::string& id, const std::string& robot
   }
   const dds_return_t rc = dds_write(status_writer_, &st);
   if (rc < 0) std::fprintf(stderr, "ffrs_planner: writing status: %s\n", dds_strretcode(rc));
-  std::fprintf(stderr, "ffrs_planner: [%s] %s %s%s%s\n", id.c_str(), robot.c_str(),
-               to_string(code), reason.empty() ? "" : ": ", reason.c_str());
+  std::fprintf(stderr, "ffrs_planner: [%s] %s %s%s%s\n", id.c_str(), robot.c_str(), to_string(code),
+               reason.empty() ? "" : ": ", reason.c_str());
 }
 
 }  // namespace ffrs::dds

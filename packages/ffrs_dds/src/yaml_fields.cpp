@@ -38,5 +38,4 @@ bool valid_topic_name(const std::string& s) {
   return s.front() != '/' && s.back() != '/';
 }
 
-
 }  // namespace ffrs::dds::yaml

@@ -37,12 +37,16 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
   const std::map<std::string, Setter> dds_f{{"domain_id", number(&cfg->domain_id)},
                                             {"topic_prefix", text(&cfg->topic_prefix)},
                                             {"security", section(&security_f)}};
-  const std::map<std::string, Setter> topic_f{
-      {"mission", text(&t.mission)},           {"mission_status", text(&t.mission_status)},
-      {"schedule", text(&t.schedule)},         {"map", text(&t.map)},
-      {"shooter_pose", text(&t.shooter_pose)}, {"hose_pose", text(&t.hose_pose)},
-      {"shooter_plan", text(&t.shooter_plan)}, {"hose_plan", text(&t.hose_plan)},
-      {"rollback_plan", text(&t.rollback_plan)}, {"laid_hose", text(&t.laid_hose)}};
+  const std::map<std::string, Setter> topic_f{{"mission", text(&t.mission)},
+                                              {"mission_status", text(&t.mission_status)},
+                                              {"schedule", text(&t.schedule)},
+                                              {"map", text(&t.map)},
+                                              {"shooter_pose", text(&t.shooter_pose)},
+                                              {"hose_pose", text(&t.hose_pose)},
+                                              {"shooter_plan", text(&t.shooter_plan)},
+                                              {"hose_plan", text(&t.hose_plan)},
+                                              {"rollback_plan", text(&t.rollback_plan)},
+                                              {"laid_hose", text(&t.laid_hose)}};
   auto robot_f = [](RobotModel* r) {
     return std::map<std::string, Setter>{{"length", number(&r->footprint.length)},
                                          {"width", number(&r->footprint.width)},
@@ -84,22 +88,28 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
   }
   if (!dds::validate_security_config(cfg->security, "dds.security", error)) return false;
   const std::pair<const char*, const std::string*> names[] = {
-      {"topics.mission", &t.mission},           {"topics.mission_status", &t.mission_status},
-      {"topics.schedule", &t.schedule},         {"topics.map", &t.map},
-      {"topics.shooter_pose", &t.shooter_pose}, {"topics.hose_pose", &t.hose_pose},
-      {"topics.shooter_plan", &t.shooter_plan}, {"topics.hose_plan", &t.hose_plan},
-      {"topics.rollback_plan", &t.rollback_plan}, {"topics.laid_hose", &t.laid_hose}};
+      {"topics.mission", &t.mission},
+      {"topics.mission_status", &t.mission_status},
+      {"topics.schedule", &t.schedule},
+      {"topics.map", &t.map},
+      {"topics.shooter_pose", &t.shooter_pose},
+      {"topics.hose_pose", &t.hose_pose},
+      {"topics.shooter_plan", &t.shooter_plan},
+      {"topics.hose_plan", &t.hose_plan},
+      {"topics.rollback_plan", &t.rollback_plan},
+      {"topics.laid_hose", &t.laid_hose}};
   for (const auto& [key, val] : names) {
     if (!valid_topic_name(*val)) {
       *error = std::string("key '") + key + "': '" + *val + "' is not a valid topic name";
       return false;
     }
   }
-  for (const auto& [name, robot] : {std::pair<const char*, const RobotModel*>{"shooter", &m.shooter_robot},
-                                    {"hose", &m.hose_robot}}) {
+  for (const auto& [name, robot] :
+       {std::pair<const char*, const RobotModel*>{"shooter", &m.shooter_robot},
+        {"hose", &m.hose_robot}}) {
     std::string rerr;
     if (!validate(*robot, &rerr)) {
-      *error = "key '" + std::string(name) + "." + rerr.substr(6) ;
+      *error = "key '" + std::string(name) + "." + rerr.substr(6);
       const auto sp = error->find(' ', 5);
       if (sp != std::string::npos) error->insert(sp, "'");
       return false;
@@ -115,7 +125,8 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
 
 bool load_coordinator_config(const std::string& path, CoordinatorConfig* cfg, std::string* error) {
   return dds::yaml::load_file(
-      path, [cfg](const std::string& text, std::string* err) {
+      path,
+      [cfg](const std::string& text, std::string* err) {
         return parse_coordinator_config(text, cfg, err);
       },
       error);
@@ -265,14 +276,14 @@ CoordinatorNode::CoordinatorNode(const CoordinatorConfig& cfg)
                                      ros_topic(pre, t.hose_pose), Profile::kPose);
   status_w_ = participant_.writer(&ffrs_msgs_msg_dds__MissionStatus__desc,
                                   ros_topic(pre, t.mission_status), latched(16));
-  schedule_w_ = participant_.writer(&ffrs_msgs_msg_dds__Schedule__desc,
-                                    ros_topic(pre, t.schedule), latched(1));
+  schedule_w_ = participant_.writer(&ffrs_msgs_msg_dds__Schedule__desc, ros_topic(pre, t.schedule),
+                                    latched(1));
   shooter_plan_w_ = participant_.writer(&nav_msgs_msg_dds__Path__desc,
                                         ros_topic(pre, t.shooter_plan), latched(1));
   hose_plan_w_ =
       participant_.writer(&nav_msgs_msg_dds__Path__desc, ros_topic(pre, t.hose_plan), latched(1));
-  rollback_w_ = participant_.writer(&nav_msgs_msg_dds__Path__desc,
-                                    ros_topic(pre, t.rollback_plan), latched(1));
+  rollback_w_ = participant_.writer(&nav_msgs_msg_dds__Path__desc, ros_topic(pre, t.rollback_plan),
+                                    latched(1));
   laid_w_ =
       participant_.writer(&nav_msgs_msg_dds__Path__desc, ros_topic(pre, t.laid_hose), latched(1));
   waitset_ = dds::check(dds_create_waitset(participant_.get()), "dds_create_waitset");
@@ -521,8 +532,8 @@ void CoordinatorNode::publish_status(const std::string& id, MissionState state,
     st.hose_used = plan->hose_used;
   }
   dds_write(status_w_, &st);
-  std::fprintf(stderr, "ffrs_coordinator: [%s] %s%s%s\n", id.c_str(),
-               coordinator::to_string(state), reason.empty() ? "" : ": ", reason.c_str());
+  std::fprintf(stderr, "ffrs_coordinator: [%s] %s%s%s\n", id.c_str(), coordinator::to_string(state),
+               reason.empty() ? "" : ": ", reason.c_str());
 }
 
 }  // namespace ffrs::fleet

@@ -7,24 +7,24 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
-#include <sstream>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <cmath>
+#include <sstream>
 #include <thread>
 #include <tuple>
 
-#include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/cli_security.hpp"
+#include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_io/pose_text.hpp"
-#include "mission_report.hpp"
-#include "nav_msgs/msg/OccupancyGrid.h"
 #include "ffrs_msgs/msg/Mission.h"
 #include "ffrs_msgs/msg/MissionStatus.h"
 #include "geometry_msgs/msg/PoseStamped.h"
+#include "mission_report.hpp"
+#include "nav_msgs/msg/OccupancyGrid.h"
 #include "nav_msgs/msg/Path.h"
 
 namespace {
@@ -123,8 +123,9 @@ int main(int argc, char** argv) {
     };
     if (!shooter_s.empty() && !send_pose("shooter/pose", shooter)) return 3;
     if (!hose_s.empty() && !send_pose("hose/pose", hose)) return 3;
-    const dds_entity_t w = p.writer(&ffrs_msgs_msg_dds__Mission__desc,
-                                    ros_topic(prefix, "ffrs/mission"), ffrs::dds::Profile::kCommand);
+    const dds_entity_t w =
+        p.writer(&ffrs_msgs_msg_dds__Mission__desc, ros_topic(prefix, "ffrs/mission"),
+                 ffrs::dds::Profile::kCommand);
     if (!ffrs::dds::wait_for_readers(w, 1, timeout)) return 3;
     ffrs_msgs_msg_dds__Mission_ m{};
     m.mission_id = id.data();
@@ -168,8 +169,8 @@ int main(int argc, char** argv) {
         if (!grid) std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
       bool ok = true;
-      std::printf("%-10s %8s %7s %11s %11s %10s\n", "route", "length", "points",
-                  "max kappa", "max spacing", "collisions");
+      std::printf("%-10s %8s %7s %11s %11s %10s\n", "route", "length", "points", "max kappa",
+                  "max spacing", "collisions");
       for (const auto& r : routes) {
         if (!r.received) {
           std::printf("%-10s NOT received\n", r.name.c_str());
@@ -193,10 +194,10 @@ int main(int argc, char** argv) {
         }
       }
       if (!routes.empty() && routes[0].received)
-        std::printf("shooter heading error at the target: %.2f deg, position error %.3f m\n",
-                    ffrs::fleet::end_heading_error_deg(routes[0].poses, target.yaw),
-                    std::hypot(routes[0].poses.back().x - target.x,
-                               routes[0].poses.back().y - target.y));
+        std::printf(
+            "shooter heading error at the target: %.2f deg, position error %.3f m\n",
+            ffrs::fleet::end_heading_error_deg(routes[0].poses, target.yaw),
+            std::hypot(routes[0].poses.back().x - target.x, routes[0].poses.back().y - target.y));
       if (!grid) std::printf("map: not received, collisions not checked\n");
       if (!picture.empty()) {
         std::string e;
@@ -220,9 +221,8 @@ int main(int argc, char** argv) {
       while (std::chrono::steady_clock::now() < drain_end &&
              std::chrono::steady_clock::now() - quiet_since < std::chrono::milliseconds(100)) {
         bool any = false;
-        ffrs::dds::take_each<ffrs_msgs_msg_dds__MissionStatus_>(st_r, [&](const auto&) {
-          any = true;
-        });
+        ffrs::dds::take_each<ffrs_msgs_msg_dds__MissionStatus_>(st_r,
+                                                                [&](const auto&) { any = true; });
         if (any) quiet_since = std::chrono::steady_clock::now();
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
@@ -235,13 +235,13 @@ int main(int argc, char** argv) {
       ffrs::dds::take_each<ffrs_msgs_msg_dds__MissionStatus_>(st_r, [&](const auto& st) {
         if (final_state >= 0 || !st.mission_id || id != st.mission_id) return;
         if (st.state < 2) return;  // accepted, planning
-        final_state = st.state;  // the first final answer is the outcome
+        final_state = st.state;    // the first final answer is the outcome
         std::printf("mission: %s\nstate: %s\n", id.c_str(), st.state_name);
         if (st.reason && st.reason[0]) std::printf("reason: %s\n", st.reason);
-        std::printf("plan time: %.1f ms\nshooter route: %.1f m\nhose robot route: %.1f m\n"
-                    "rollback: %.1f m\nhose used: %.1f m\n",
-                    st.plan_ms, st.shooter_length, st.hose_length_route, st.rollback_length,
-                    st.hose_used);
+        std::printf(
+            "plan time: %.1f ms\nshooter route: %.1f m\nhose robot route: %.1f m\n"
+            "rollback: %.1f m\nhose used: %.1f m\n",
+            st.plan_ms, st.shooter_length, st.hose_length_route, st.rollback_length, st.hose_used);
       });
       if (final_state == 2) return report(route_r, map_r) ? 0 : 1;
       if (final_state >= 0) return 1;

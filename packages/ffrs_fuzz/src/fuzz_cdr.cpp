@@ -81,9 +81,9 @@ void use(const ffrs_msgs_msg_dds__PlanRequest_& m, std::size_t) {
   // The planner's whole validation of a request (ffrs_dds/convert.hpp).
   ffrs::dds::RequestRejection rej;
   if (const auto f = ffrs::dds::request_from_msg(m, "map", &rej)) {
-    FFRS_FUZZ_CHECK(std::isfinite(f->goal.x) && std::isfinite(f->goal.y) &&
-                        std::isfinite(f->goal.yaw),
-                    "accepted request with a non-finite goal");
+    FFRS_FUZZ_CHECK(
+        std::isfinite(f->goal.x) && std::isfinite(f->goal.y) && std::isfinite(f->goal.yaw),
+        "accepted request with a non-finite goal");
     FFRS_FUZZ_CHECK(!f->has_start || (std::isfinite(f->start.x) && std::isfinite(f->start.y)),
                     "accepted request with a non-finite start");
     FFRS_FUZZ_CHECK(f->time_budget >= 0 && f->time_budget <= 60, "time budget out of range");

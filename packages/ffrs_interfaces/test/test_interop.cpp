@@ -1,15 +1,11 @@
 // Interoperability smoke test: a Fast DDS writer publishes a nav_msgs OccupancyGrid on "rt/map"
 // (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1) and a Cyclone DDS reader created after the write (a
 // late joiner, as a planner started after the map server) receives it unchanged.
+#include <dds/dds.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdint>
-#include <string>
-#include <vector>
-
-#include <dds/dds.h>
-
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -17,10 +13,11 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <string>
+#include <vector>
 
 #include "ffrs_interfaces/c/nav_msgs/msg/OccupancyGrid.h"
 #include "ffrs_interfaces/fastdds/nav_msgs/msg/OccupancyGridPubSubTypes.h"
-
 #include "loopback_env.hpp"
 
 namespace {
@@ -28,7 +25,7 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 
 constexpr int kDomain = 72;
-constexpr std::uint32_t kWidth = 5;   // 15 cells: the int8 sequence ends unaligned
+constexpr std::uint32_t kWidth = 5;  // 15 cells: the int8 sequence ends unaligned
 constexpr std::uint32_t kHeight = 3;
 
 nav_msgs::msg::dds_::OccupancyGrid_ make_grid() {

@@ -2,21 +2,19 @@
 // XCDR1 bytes a ROS 2 node sends, the bytes read back, and the descriptors carry ROS 2 names.
 // Kept apart from the Fast DDS half: Cyclone's ddsi headers define macros (PID_PAD, ...) that
 // break Fast DDS headers in the same translation unit.
+#include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <cstring>
 #include <vector>
 
-#include <dds/dds.h>
-#include <dds/ddsi/ddsi_serdata.h>
-
 #include "ffrs_interfaces/c/ffrs_msgs/msg/PlanRequest.h"
 #include "ffrs_interfaces/c/ffrs_msgs/msg/PlanStatus.h"
 #include "ffrs_interfaces/c/geometry_msgs/msg/PoseStamped.h"
 #include "ffrs_interfaces/c/nav_msgs/msg/OccupancyGrid.h"
 #include "ffrs_interfaces/c/nav_msgs/msg/Path.h"
-
 #include "loopback_env.hpp"
 #include "wire_bytes.hpp"
 
@@ -138,8 +136,7 @@ TEST(TypeNames, CycloneUsesRos2Names) {
   EXPECT_STREQ(nav_msgs_msg_dds__Path__desc.m_typename, "nav_msgs::msg::dds_::Path_");
   EXPECT_STREQ(ffrs_msgs_msg_dds__PlanRequest__desc.m_typename,
                "ffrs_msgs::msg::dds_::PlanRequest_");
-  EXPECT_STREQ(ffrs_msgs_msg_dds__PlanStatus__desc.m_typename,
-               "ffrs_msgs::msg::dds_::PlanStatus_");
+  EXPECT_STREQ(ffrs_msgs_msg_dds__PlanStatus__desc.m_typename, "ffrs_msgs::msg::dds_::PlanStatus_");
 }
 
 }  // namespace

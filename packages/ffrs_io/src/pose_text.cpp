@@ -15,8 +15,10 @@ std::optional<Pose2D> parse_pose_deg(const std::string& text, std::string* error
   };
   std::vector<std::string> parts(1);
   for (char c : text) {
-    if (c == ',') parts.emplace_back();
-    else parts.back() += c;
+    if (c == ',')
+      parts.emplace_back();
+    else
+      parts.back() += c;
   }
   std::vector<double> v;
   for (const std::string& item : parts) {

@@ -126,7 +126,8 @@ TEST(PathCsv, WriteAndReadBack) {
   std::string err;
   ASSERT_TRUE(write_path_csv(os, path, &err)) << err;
   const std::string text = os.str();
-  EXPECT_EQ(text.rfind("seq,x,y,yaw,kappa\n0,0.000000,0.000000,0.000000000,0.000000\n", 0), 0u) << text;
+  EXPECT_EQ(text.rfind("seq,x,y,yaw,kappa\n0,0.000000,0.000000,0.000000000,0.000000\n", 0), 0u)
+      << text;
   char kappa_text[32];
   std::snprintf(kappa_text, sizeof(kappa_text), ",%.6f\n", discrete_curvature(path)[1]);
   EXPECT_NE(text.find(kappa_text), std::string::npos) << text;

@@ -30,14 +30,17 @@ struct Outcome {
 
 const char* bench_status(const ffrs::PlanResult& r) {
   switch (r.status) {
-    case ffrs::PlanStatus::kOk: return "ok";
+    case ffrs::PlanStatus::kOk:
+      return "ok";
     case ffrs::PlanStatus::kNoPath:
-    case ffrs::PlanStatus::kTimeout: return "no_path";
+    case ffrs::PlanStatus::kTimeout:
+      return "no_path";
     case ffrs::PlanStatus::kInvalidPath:
       // Only with --fallback off: the smoother's path is reported as the planner made it, so
       // the metrics count it (the paper's "original" experiment).
       return r.path.size() >= 2 ? "ok" : "error";
-    default: return "error";
+    default:
+      return "error";
   }
 }
 
@@ -62,8 +65,10 @@ int main(int argc, char** argv) {
                  "the problem's robot");
   app.add_option("--smoother", smoother, "original | proposed")
       ->check(CLI::IsMember({"original", "proposed"}));
-  app.add_option("--threads", threads, "worker threads (one planner each)")->check(CLI::Range(1, 64));
-  app.add_option("--out", out_dir, "output folder for paths.csv, summary.csv, metrics.json")->required();
+  app.add_option("--threads", threads, "worker threads (one planner each)")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--out", out_dir, "output folder for paths.csv, summary.csv, metrics.json")
+      ->required();
   app.add_option("--limit", limit, "run only the first N queries");
   app.add_option("--time-budget", time_budget, "search time budget per query [s]");
   app.add_flag("--no-smooth", no_smooth, "skip the smoother (search path, validated)");
@@ -157,9 +162,9 @@ int main(int argc, char** argv) {
     summary << buf << csv_escape(r.reason) << "\n";
     if (st == "ok") {
       ffrs::io::write_paths_csv_rows(paths, queries[k].id, r.path, &err);
-      const ffrs::PathEvaluation e = ffrs::evaluate_path(
-          ctx->grid, params.robot.footprint, params.robot.kappa_max, r.path, queries[k].start,
-          queries[k].goal);
+      const ffrs::PathEvaluation e =
+          ffrs::evaluate_path(ctx->grid, params.robot.footprint, params.robot.kappa_max, r.path,
+                              queries[k].start, queries[k].goal);
       acc.add(&e, outcomes[k].wall_ms);
     } else {
       acc.add(nullptr, outcomes[k].wall_ms);

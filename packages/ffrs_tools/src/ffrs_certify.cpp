@@ -2,10 +2,10 @@
 // sound lower bounds on the length of the ones it solved (ffrs_core/reachability_certificate.hpp).
 // It reads the run's summary.csv (ffrs_bench --out DIR) and writes certificate.csv next to it.
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -163,8 +163,7 @@ int main(int argc, char** argv) {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     char buf[256];
     std::snprintf(buf, sizeof buf, "%d,%s,%s,%zu,%.1f,%.3f,%.3f,%.3f,", q.id,
-                  it->second.first.c_str(), verdict.c_str(), cells, ms, it->second.second, lb,
-                  dub);
+                  it->second.first.c_str(), verdict.c_str(), cells, ms, it->second.second, lb, dub);
     out << buf << '"' << reason << "\"\n";
     if (!ok) std::cout << q.id << ": " << verdict << " (" << reason << ", " << ms << " ms)\n";
   }

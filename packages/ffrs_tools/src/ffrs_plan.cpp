@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   app.add_option("--start", start_s, "start pose x,y,yaw_deg (rear-axle centre, map frame)");
   app.add_option("--goal", goal_s, "goal pose x,y,yaw_deg");
   app.add_option("--out", out_dir, "output folder");
-  app.add_option("--smoother", smoother, "original | proposed (default: the profile's, or proposed)")
+  app.add_option("--smoother", smoother,
+                 "original | proposed (default: the profile's, or proposed)")
       ->check(CLI::IsMember({"original", "proposed"}));
   app.add_flag("--compare", compare, "also draw the unsmoothed search path");
   std::string profile_path;
@@ -127,8 +128,10 @@ int main(int argc, char** argv) {
               r.total_ms, r.search_ms, r.smooth_ms, r.expansions);
   std::printf("path: %s\npicture: %s\n", csv.c_str(), svg.c_str());
   if (ffrs::io::rsvg_convert_available()) {
-    if (ffrs::io::svg_to_png(svg, png, &err)) std::printf("picture: %s\n", png.c_str());
-    else std::fprintf(stderr, "ffrs_plan: PNG conversion failed: %s\n", err.c_str());
+    if (ffrs::io::svg_to_png(svg, png, &err))
+      std::printf("picture: %s\n", png.c_str());
+    else
+      std::fprintf(stderr, "ffrs_plan: PNG conversion failed: %s\n", err.c_str());
   }
   return 0;
 }

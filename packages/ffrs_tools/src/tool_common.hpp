@@ -4,13 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <iostream>
-#include <memory>
 
 #include "ffrs_core/collision_checker.hpp"
 #include "ffrs_core/planner.hpp"

@@ -19,8 +19,8 @@ namespace ffrs::coordinator {
 
 /// @brief An oriented rectangle in the map frame.
 struct OrientedRect {
-  Point2 center{};          ///< [m] centre of the rectangle
-  double yaw = 0.0;         ///< [rad] direction of the length axis
+  Point2 center{};           ///< [m] centre of the rectangle
+  double yaw = 0.0;          ///< [rad] direction of the length axis
   double half_length = 0.0;  ///< [m] half extent along the yaw
   double half_width = 0.0;   ///< [m] half extent across the yaw
 };
@@ -29,8 +29,7 @@ struct OrientedRect {
  * @brief The footprint rectangle of a robot at a rear-axle pose.
  * @param inflation  added on every side [m] (>= 0)
  */
-OrientedRect footprint_rect(const Footprint& footprint, const Pose2D& pose,
-                            double inflation = 0.0);
+OrientedRect footprint_rect(const Footprint& footprint, const Pose2D& pose, double inflation = 0.0);
 
 /// @brief The four corners of the rectangle, counter-clockwise [m].
 std::vector<Point2> corners(const OrientedRect& r);
@@ -80,8 +79,7 @@ std::size_t index_at_or_before(const std::vector<double>& s_at, double s);
  * @brief A copy of `map` in which every cell whose square overlaps `rect` is blocked.
  * @return the new grid, or std::nullopt with `error` set when the grid cannot be created
  */
-std::optional<GridMap> block_rect(const GridMap& map, const OrientedRect& rect,
-                                  std::string* error);
+std::optional<GridMap> block_rect(const GridMap& map, const OrientedRect& rect, std::string* error);
 
 /**
  * @brief True when every point sampled every `step` [m] along a->b (both ends included) lies in

@@ -55,27 +55,27 @@ struct HoseParams {
   double coupling_max_angle = 1.5707963267948966;  ///< [rad] straight part vs straight back
   double max_arc_turn = 1.5707963267948966;        ///< [rad] largest turn of the arc
   double max_arc_turn_wide = 3.141592653589793;    ///< [rad] the same, second pass
-  double max_straight = 30.0;  ///< [m] longest straight part
-  double max_drag = 40.0;      ///< [m] longest track driven before the touchdown point
+  double max_straight = 30.0;                      ///< [m] longest straight part
+  double max_drag = 40.0;        ///< [m] longest track driven before the touchdown point
   double collision_step = 0.05;  ///< [m] sample spacing of the connection against the map
 };
 
 /// @brief The laid hose and what was checked.
 struct LaidHose {
   bool ok = false;
-  std::string reason;             ///< why no valid hose line exists
-  Path points;                    ///< coupling first, water-source end last; yaw = direction
-  Point2 coupling{};              ///< [m] centre of the shooter's rear edge
-  std::size_t touchdown_index = 0;  ///< index into the rollback path of the touchdown point
+  std::string reason;                 ///< why no valid hose line exists
+  Path points;                        ///< coupling first, water-source end last; yaw = direction
+  Point2 coupling{};                  ///< [m] centre of the shooter's rear edge
+  std::size_t touchdown_index = 0;    ///< index into the rollback path of the touchdown point
   std::size_t connection_points = 0;  ///< points of `points` before the touchdown point
-  double straight_length = 0.0;   ///< [m] coupling -> start of the arc
-  double arc_turn = 0.0;          ///< [rad] turn of the arc (0: taut line)
-  int arc_side = 0;               ///< +1 arc turns left, -1 right, 0 no arc
-  double connection_length = 0.0;  ///< [m] coupling -> touchdown point along the hose
-  double dragged = 0.0;           ///< [m] track driven before the touchdown point
-  double length = 0.0;            ///< [m] polyline length of `points`
-  double max_kappa = 0.0;         ///< [1/m] largest turning-angle curvature (bench formula)
-  double max_menger = 0.0;        ///< [1/m] largest Menger curvature
+  double straight_length = 0.0;       ///< [m] coupling -> start of the arc
+  double arc_turn = 0.0;              ///< [rad] turn of the arc (0: taut line)
+  int arc_side = 0;                   ///< +1 arc turns left, -1 right, 0 no arc
+  double connection_length = 0.0;     ///< [m] coupling -> touchdown point along the hose
+  double dragged = 0.0;               ///< [m] track driven before the touchdown point
+  double length = 0.0;                ///< [m] polyline length of `points`
+  double max_kappa = 0.0;             ///< [1/m] largest turning-angle curvature (bench formula)
+  double max_menger = 0.0;            ///< [1/m] largest Menger curvature
   /// Rollback points rejected as touchdown point, by the first failed condition (both sides),
   /// in the last pass.
   int rejected_angle = 0;      ///< straight part does not leave backwards

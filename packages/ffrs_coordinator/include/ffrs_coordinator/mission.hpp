@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "ffrs_coordinator/hose.hpp"
+#include "ffrs_coordinator/schedule.hpp"
 #include "ffrs_core/planner.hpp"
 #include "ffrs_core/robot.hpp"
 #include "ffrs_core/types.hpp"
-#include "ffrs_coordinator/hose.hpp"
-#include "ffrs_coordinator/schedule.hpp"
 
 namespace ffrs::coordinator {
 
@@ -37,12 +37,12 @@ struct MissionRequest {
   Pose2D target{};        ///< where the shooter must stand, exact cannon heading [m, rad]
   Point2 water_source{};  ///< hydrant position [m]
   bool water_source_has_heading = false;
-  double water_source_yaw = 0.0;  ///< [rad] hose robot's heading at the source, if given
+  double water_source_yaw = 0.0;            ///< [rad] hose robot's heading at the source, if given
   double hose_length = kDefaultHoseLength;  ///< [m], 0 means kDefaultHoseLength
-  double gap_min = 8.0;        ///< [m] following gap along the route, lower limit
-  double gap_max = 25.0;       ///< [m] following gap along the route, upper limit
-  double shooter_speed = 1.0;  ///< [m/s]
-  double hose_speed = 1.0;     ///< [m/s]
+  double gap_min = 8.0;                     ///< [m] following gap along the route, lower limit
+  double gap_max = 25.0;                    ///< [m] following gap along the route, upper limit
+  double shooter_speed = 1.0;               ///< [m/s]
+  double hose_speed = 1.0;                  ///< [m/s]
 };
 
 /// @brief Configuration of a MissionPlanner (fixed for its lifetime).
@@ -52,8 +52,8 @@ struct MissionPlannerConfig {
   PlannerParams planner{};     ///< core planner parameters; `robot` is replaced per robot
   HoseParams hose{};           ///< bend limit of the laid hose
   double hose_end_slack = kHoseEndSlack;  ///< [m] reserve at each end of the hose
-  double source_tolerance = 2.0;  ///< [m] the hose must end this close to the water source
-  int source_headings = 16;       ///< candidate headings at a water source without a heading
+  double source_tolerance = 2.0;          ///< [m] the hose must end this close to the water source
+  int source_headings = 16;  ///< candidate headings at a water source without a heading
   /// Plan every candidate heading (keep the shortest hose) instead of the guided search: the
   /// bearing, the approach direction of that path, then neighbouring headings while the hose
   /// gets shorter (at most `max_source_plans` of them).
@@ -67,15 +67,15 @@ struct MissionPlannerConfig {
   /// [m] stop gap = gap_min + gap_margin (at most gap_max; the middle of the band when the
   /// margin does not fit), increased until the footprints are apart.
   double gap_margin = 2.0;
-  double gap_step = 0.5;           ///< [m] increment of the stop gap
-  double robot_clearance = 0.5;    ///< [m] footprint separation of the two robots at the target
+  double gap_step = 0.5;            ///< [m] increment of the stop gap
+  double robot_clearance = 0.5;     ///< [m] footprint separation of the two robots at the target
   double schedule_clearance = 0.3;  ///< [m] footprint separation at every schedule sample
   double shooter_block_inflation = 0.3;  ///< [m] shooter rectangle blocked for the rollback
   /// [m] arc lengths along the shooter's route tried as the hose robot's junction, in order.
   std::vector<double> join_offsets = {0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0};
-  double schedule_dt = 0.1;        ///< [s]
-  double route_time_budget = 0.0;  ///< [s] shooter route plan, 0 = the planner's search budget
-  double join_time_budget = 0.25;  ///< [s] per plan of the hose robot to a junction
+  double schedule_dt = 0.1;           ///< [s]
+  double route_time_budget = 0.0;     ///< [s] shooter route plan, 0 = the planner's search budget
+  double join_time_budget = 0.25;     ///< [s] per plan of the hose robot to a junction
   double rollback_time_budget = 0.3;  ///< [s] per rollback plan (one per source heading)
   double mission_time_budget = 5.0;   ///< [s] the whole mission; exceeded -> rejected
   /// [m] distances from the coupling of the via poses tried when the hose cannot follow the
@@ -138,12 +138,12 @@ struct MissionPlan {
   LaidHose laid_hose;   ///< coupling -> touchdown -> along the rollback to the source
   Schedule schedule;    ///< following schedule of the approach
 
-  Pose2D hose_stop{};      ///< hose robot's stop pose behind the shooter [m, rad]
-  Pose2D rollback_goal{};  ///< where the rollback ends, near the water source [m, rad]
-  double stop_gap = 0.0;      ///< [m] gap along the route at the target
+  Pose2D hose_stop{};            ///< hose robot's stop pose behind the shooter [m, rad]
+  Pose2D rollback_goal{};        ///< where the rollback ends, near the water source [m, rad]
+  double stop_gap = 0.0;         ///< [m] gap along the route at the target
   double stop_separation = 0.0;  ///< [m] footprint separation of the robots at the target
-  double join_route_s = 0.0;  ///< [m] arc length of the junction on the shooter's route
-  double join_hose_s = 0.0;   ///< [m] arc length of the junction on the hose robot's route
+  double join_route_s = 0.0;     ///< [m] arc length of the junction on the shooter's route
+  double join_hose_s = 0.0;      ///< [m] arc length of the junction on the hose robot's route
 
   double shooter_length = 0.0;     ///< [m] shooter's route
   double hose_route_length = 0.0;  ///< [m] hose robot's route to its stop
@@ -152,9 +152,9 @@ struct MissionPlan {
   double hose_used = 0.0;          ///< [m] laid hose + 2 x slack
   double hose_spare = 0.0;         ///< [m] hose length - hose_used (negative: too short)
   double hose_end_distance = 0.0;  ///< [m] hose end to the water source
-  double approach_time = 0.0;   ///< [s] both robots at the target (schedule end)
-  double rollback_time = 0.0;   ///< [s] rollback at the hose robot's speed
-  double mission_time = 0.0;    ///< [s] approach + rollback
+  double approach_time = 0.0;      ///< [s] both robots at the target (schedule end)
+  double rollback_time = 0.0;      ///< [s] rollback at the hose robot's speed
+  double mission_time = 0.0;       ///< [s] approach + rollback
 
   MissionTimings timing;
   std::vector<std::string> notes;  ///< what was tried (junctions, gaps, headings)

@@ -46,9 +46,9 @@
 #include <memory>
 #include <string>
 
+#include "ffrs_coordinator/mission.hpp"
 #include "ffrs_core/collision_checker.hpp"
 #include "ffrs_core/planner.hpp"
-#include "ffrs_coordinator/mission.hpp"
 
 namespace ffrs::coordinator {
 

@@ -30,14 +30,14 @@ namespace ffrs::coordinator {
 
 /// @brief Parameters of the schedule.
 struct ScheduleParams {
-  double dt = 0.1;               ///< [s] time step and sample spacing (> 0)
-  double gap_min = 8.0;          ///< [m] smallest gap along the route once joined
-  double gap_max = 25.0;         ///< [m] largest gap along the route once joined
-  double shooter_speed = 1.0;    ///< [m/s] leader speed (> 0)
-  double hose_speed = 1.0;       ///< [m/s] follower speed (> 0)
-  double join_gap_target = 10.0;  ///< [m] gap aimed at when the follower reaches the junction
-  double robot_clearance = 0.3;  ///< [m] smallest footprint separation at every sample
-  double delay_step = 1.0;       ///< [s] start-delay increment when the footprints meet
+  double dt = 0.1;                 ///< [s] time step and sample spacing (> 0)
+  double gap_min = 8.0;            ///< [m] smallest gap along the route once joined
+  double gap_max = 25.0;           ///< [m] largest gap along the route once joined
+  double shooter_speed = 1.0;      ///< [m/s] leader speed (> 0)
+  double hose_speed = 1.0;         ///< [m/s] follower speed (> 0)
+  double join_gap_target = 10.0;   ///< [m] gap aimed at when the follower reaches the junction
+  double robot_clearance = 0.3;    ///< [m] smallest footprint separation at every sample
+  double delay_step = 1.0;         ///< [s] start-delay increment when the footprints meet
   int max_delay_increments = 120;  ///< give up after this many increments
 };
 
@@ -49,24 +49,24 @@ struct ScheduleSample {
   /// [m] s_shooter - (join_route_s + s_hose - join_hose_s): the gap along the route once
   /// joined; before joining it also counts the follower's remaining distance to the junction.
   double gap = 0.0;
-  bool joined = false;     ///< the follower is on the leader's route
+  bool joined = false;  ///< the follower is on the leader's route
 };
 
 /// @brief A complete schedule, from both robots at their starts to both at their stops.
 struct Schedule {
   bool ok = false;
-  std::string reason;              ///< why not ok
-  double dt = 0.1;                 ///< [s]
-  double hose_start_delay = 0.0;   ///< [s] the follower stands still until then
+  std::string reason;                   ///< why not ok
+  double dt = 0.1;                      ///< [s]
+  double hose_start_delay = 0.0;        ///< [s] the follower stands still until then
   std::vector<ScheduleSample> samples;  ///< every dt, first at t = 0, last with both arrived
-  double min_gap = 0.0;            ///< [m] smallest gap over the joined samples
-  double max_gap = 0.0;            ///< [m] largest gap over the joined samples
-  double join_time = 0.0;          ///< [s] first joined sample
-  double min_separation = 0.0;     ///< [m] smallest footprint separation over all samples
-  double shooter_arrival = 0.0;    ///< [s] the leader reaches the end of its route
-  double hose_arrival = 0.0;       ///< [s] the follower reaches the end of its route
-  double shooter_wait = 0.0;       ///< [s] time the leader stood still before arriving
-  double hose_wait = 0.0;          ///< [s] time the follower stood still after its delay
+  double min_gap = 0.0;                 ///< [m] smallest gap over the joined samples
+  double max_gap = 0.0;                 ///< [m] largest gap over the joined samples
+  double join_time = 0.0;               ///< [s] first joined sample
+  double min_separation = 0.0;          ///< [m] smallest footprint separation over all samples
+  double shooter_arrival = 0.0;         ///< [s] the leader reaches the end of its route
+  double hose_arrival = 0.0;            ///< [s] the follower reaches the end of its route
+  double shooter_wait = 0.0;            ///< [s] time the leader stood still before arriving
+  double hose_wait = 0.0;               ///< [s] time the follower stood still after its delay
 };
 
 /**
@@ -88,7 +88,6 @@ Schedule build_schedule(const Path& shooter_route, const Path& hose_route, doubl
  *        (1e-9 m tolerance), times increasing, positions never decreasing.
  * @return true, or false with the first violation in `error`
  */
-bool verify_schedule(const Schedule& schedule, double gap_min, double gap_max,
-                     std::string* error);
+bool verify_schedule(const Schedule& schedule, double gap_min, double gap_max, std::string* error);
 
 }  // namespace ffrs::coordinator

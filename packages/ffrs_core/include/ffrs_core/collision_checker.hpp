@@ -25,9 +25,9 @@ namespace ffrs {
 /// @brief Cells whose distance-field value reaches a clearance, and their 8-connected
 /// components (diagonal steps only between two traversable orthogonal neighbours).
 struct Traversability {
-  double clearance = 0.0;                ///< [m]
-  std::vector<std::uint8_t> pass;        ///< 1 = traversable, row-major like GridMap
-  std::vector<std::int32_t> component;   ///< component id, -1 for non-traversable cells
+  double clearance = 0.0;               ///< [m]
+  std::vector<std::uint8_t> pass;       ///< 1 = traversable, row-major like GridMap
+  std::vector<std::int32_t> component;  ///< component id, -1 for non-traversable cells
 };
 
 /// @brief A map with its distance field, shared read-only by planners and threads.

@@ -45,8 +45,8 @@ class GridMap {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  double resolution() const { return resolution_; }  ///< [m]
-  Point2 origin() const { return origin_; }          ///< [m]
+  double resolution() const { return resolution_; }        ///< [m]
+  Point2 origin() const { return origin_; }                ///< [m]
   double size_x() const { return width_ * resolution_; }   ///< [m]
   double size_y() const { return height_ * resolution_; }  ///< [m]
 

@@ -12,8 +12,8 @@
 #pragma once
 
 #include <chrono>
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,12 +39,12 @@ struct SearchParams {
   int escalate_every = 10000;
   double escalate_factor = 1.5;
   double max_heuristic_weight = 4.0;
-  double analytic_every = 20.0;   ///< [m] a Dubins shot every ceil(h / analytic_every) pops
-  int max_expansions = 500000;    ///< expansion budget
-  double time_budget = 1.5;       ///< [s] wall-clock budget of one search
+  double analytic_every = 20.0;  ///< [m] a Dubins shot every ceil(h / analytic_every) pops
+  int max_expansions = 500000;   ///< expansion budget
+  double time_budget = 1.5;      ///< [s] wall-clock budget of one search
   /// Expansions after which the planner checks whether the goal is enclosed (0 = never).
   int enclosure_check_after = 2000;
-  int enclosure_budget = 5000;    ///< bins the backward enclosure check may visit
+  int enclosure_budget = 5000;  ///< bins the backward enclosure check may visit
   /// A second, larger enclosure check after this many expansions (0 = none) with
   /// `enclosure_recheck_budget` bins: a goal pocket too large for the first check is still
   /// found before the budget runs out, at a cost only hard queries pay.
@@ -61,11 +61,11 @@ struct SearchParams {
   /// boundaries (at most `shortcut_checks` collision-checked candidates in all).
   bool shortcut = true;
   int shortcut_checks = 200;
-  int shortcut_passes = 2;              ///< passes over the chain (each on the last's result)
+  int shortcut_passes = 2;  ///< passes over the chain (each on the last's result)
   /// Radius of the first candidate of a pair, times the search radius (gentle arcs); then the
   /// search radius itself. 1 (or less): the search radius only.
   double shortcut_gentle_factor = 2.0;
-  int backward_budget = 10000;    ///< bins the backward reachability search may settle
+  int backward_budget = 10000;  ///< bins the backward reachability search may settle
 };
 
 /// @brief Outcome of one search.
@@ -96,9 +96,9 @@ class HybridAStar {
   /// @param kappa    search curvature [1/m], typically a little below the robot's maximum
   /// @param check_step  spacing [m] of collision checks along primitives and shots
   /// @param heuristic  the 2-D heuristic; may be shared by searches that never run at once
-  HybridAStar(std::shared_ptr<const MapContext> map, std::shared_ptr<const CollisionChecker> checker,
-              const SearchParams& params, double kappa, double check_step,
-              std::shared_ptr<ObstacleHeuristic> heuristic);
+  HybridAStar(std::shared_ptr<const MapContext> map,
+              std::shared_ptr<const CollisionChecker> checker, const SearchParams& params,
+              double kappa, double check_step, std::shared_ptr<ObstacleHeuristic> heuristic);
   ~HybridAStar();
   HybridAStar(const HybridAStar&) = delete;
 
@@ -111,8 +111,7 @@ class HybridAStar {
 
   /// Searches from `start` to the exact `goal`; both must already be collision-free.
   SearchResult search(const Pose2D& start, const Pose2D& goal,
-                      std::chrono::steady_clock::time_point deadline,
-                      const CancelFn& cancel = {});
+                      std::chrono::steady_clock::time_point deadline, const CancelFn& cancel = {});
 
  private:
   struct Impl;

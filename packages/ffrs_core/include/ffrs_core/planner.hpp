@@ -21,15 +21,15 @@ namespace ffrs {
 /// @brief Outcome of a planning request.
 enum class PlanStatus {
   kOk,
-  kInvalidInput,      ///< non-finite pose, bad parameters
+  kInvalidInput,  ///< non-finite pose, bad parameters
   kStartOutsideMap,
   kGoalOutsideMap,
   kStartInCollision,
   kGoalInCollision,
-  kNoPath,            ///< search exhausted or the goal is provably unreachable
-  kTimeout,           ///< time or expansion budget exhausted
-  kInvalidPath,       ///< no candidate path passed validation (never returned as ok)
-  kCancelled,         ///< the caller's cancel function asked to stop (pre-emption)
+  kNoPath,       ///< search exhausted or the goal is provably unreachable
+  kTimeout,      ///< time or expansion budget exhausted
+  kInvalidPath,  ///< no candidate path passed validation (never returned as ok)
+  kCancelled,    ///< the caller's cancel function asked to stop (pre-emption)
 };
 const char* to_string(PlanStatus s);
 
@@ -43,13 +43,13 @@ struct PlannerParams {
   SearchParams search{};
   SmootherParams smoother{};  ///< kappa_max / kappa_limit are derived from the robot
   bool smooth = true;
-  double kappa_margin = 0.05;         ///< search curvature = (1 - margin) * kappa_max
+  double kappa_margin = 0.05;           ///< search curvature = (1 - margin) * kappa_max
   double smoother_kappa_margin = 0.02;  ///< smoother curvature term at (1 - m) * kappa_max
-  double path_spacing = 0.5;          ///< [m] nominal spacing of output points (<= 1)
-  double lead_length = 0.5;           ///< [m] straight lead-in and lead-out where they fit
-  double collision_margin = 0.15;     ///< [m] footprint inflation during the search
-  double validation_margin = 0.02;    ///< [m] footprint inflation during validation
-  double max_heading_error = 0.1;     ///< [rad] end segments vs start/goal yaw
+  double path_spacing = 0.5;            ///< [m] nominal spacing of output points (<= 1)
+  double lead_length = 0.5;             ///< [m] straight lead-in and lead-out where they fit
+  double collision_margin = 0.15;       ///< [m] footprint inflation during the search
+  double validation_margin = 0.02;      ///< [m] footprint inflation during validation
+  double max_heading_error = 0.1;       ///< [rad] end segments vs start/goal yaw
   /// When the search finds no path with `collision_margin` (or runs out of its share of the
   /// budget), retry once with a tight configuration: margin `tight_margin`, primitives of
   /// `tight_step`, one more curvature level, search curvature (1 - tight_kappa_margin) *
@@ -71,8 +71,8 @@ struct PlannerParams {
   /// until the whole budget is gone).
   double normal_share = 0.5;
   double tight_kappa_margin = 0.01;
-  double tight_margin = 0.1;   ///< [m]
-  double tight_step = 1.0;     ///< [m]
+  double tight_margin = 0.1;  ///< [m]
+  double tight_step = 1.0;    ///< [m]
   /// Return a fallback (earlier iterate, unsmoothed path) when the smoothed path fails
   /// validation. Off only to reproduce the paper's "original" numbers: the smoothed path is then
   /// returned as is with status kInvalidPath.
@@ -85,9 +85,9 @@ bool validate(const PlannerParams& params, std::string* error);
 /// @brief Result of one request.
 struct PlanResult {
   PlanStatus status = PlanStatus::kInvalidInput;
-  std::string reason;       ///< why, for anything but kOk (and notes for kOk)
-  Path path;                ///< validated path (ok), or the invalid candidate (kInvalidPath)
-  Path raw_path;            ///< the sampled search path before smoothing
+  std::string reason;  ///< why, for anything but kOk (and notes for kOk)
+  Path path;           ///< validated path (ok), or the invalid candidate (kInvalidPath)
+  Path raw_path;       ///< the sampled search path before smoothing
   PathSource source = PathSource::kNone;
   ValidationReport validation;
   SmootherStop smoother_stop = SmootherStop::kIterations;
@@ -122,8 +122,8 @@ class Planner {
                        double time_budget);
   /// stage 0: normal search, 1: tight retry, 2: final retry.
   SearchResult run_search(int stage, const Pose2D& start, const Pose2D& goal,
-                          std::chrono::steady_clock::time_point deadline,
-                          const CancelFn& cancel, std::vector<ArcSegment>* segments);
+                          std::chrono::steady_clock::time_point deadline, const CancelFn& cancel,
+                          std::vector<ArcSegment>* segments);
 
   std::shared_ptr<const MapContext> map_;
   PlannerParams params_;

@@ -14,8 +14,8 @@
  * Sample any such path every `step` of arc length, from the start (the last piece, shorter than
  * a step, ends at the goal) or back from the goal (the first piece is the short one). Then
  *  - every sample is collision-free, so the footprint eroded by the cell's worst displacement
- *    (half the cell, plus dtheta / 2 times the footprint's circumradius) is free at the centre of the
- *    sample's cell: cells that fail this test hold no collision-free pose at all (cells are
+ *    (half the cell, plus dtheta / 2 times the footprint's circumradius) is free at the centre of
+ * the sample's cell: cells that fail this test hold no collision-free pose at all (cells are
  *    aligned with their heading, so they can be long along it and thin across it);
  *  - two consecutive samples lie in cells joined by an edge: the edge set contains every cell
  *    that can hold the end of a path of length `step` started anywhere in the cell. For an end
@@ -45,12 +45,12 @@ namespace ffrs {
 
 /// @brief Resolution and budget of the abstraction.
 struct CertificateParams {
-  double cell = 0.05;             ///< [m] position cell along the cell's heading
-  double cell_across = 0.0;       ///< [m] position cell across it (0: same as `cell`)
-  int heading_bins = 360;         ///< heading cells over 2 pi
-  double step = 2.0;              ///< [m] sample spacing, kappa_max * step <= pi / 2
+  double cell = 0.05;                 ///< [m] position cell along the cell's heading
+  double cell_across = 0.0;           ///< [m] position cell across it (0: same as `cell`)
+  int heading_bins = 360;             ///< heading cells over 2 pi
+  double step = 2.0;                  ///< [m] sample spacing, kappa_max * step <= pi / 2
   std::size_t max_cells = 4'000'000;  ///< flood budget per direction (cells visited)
-  double time_budget_s = 30.0;    ///< [s] wall-time budget of one certify() call
+  double time_budget_s = 30.0;        ///< [s] wall-time budget of one certify() call
 };
 
 /// @brief Outcome of certify().

@@ -57,8 +57,8 @@ struct SmootherParams {
   double alpha = 0.1;          ///< fixed-step scheme: step on the normalised gradient
   /// Scheme of kProposed (kOriginal always uses the fixed-step scheme).
   SmootherSolver solver = SmootherSolver::kConjugateGradient;
-  bool pin_end_tangents = true;  ///< kProposed: also keep points 1 and L-2 (exact end headings)
-  bool use_termination = true;   ///< kProposed: condition (2); off only for experiments
+  bool pin_end_tangents = true;      ///< kProposed: also keep points 1 and L-2 (exact end headings)
+  bool use_termination = true;       ///< kProposed: condition (2); off only for experiments
   bool use_near_edge_weight = true;  ///< kProposed: condition (3); off only for experiments
 };
 
@@ -68,10 +68,10 @@ const char* to_string(SmootherStop stop);
 
 /// @brief Smoother output.
 struct SmootherResult {
-  std::vector<Point2> points;              ///< the kept iterate
-  int iterations = 0;                      ///< iterations accepted
+  std::vector<Point2> points;  ///< the kept iterate
+  int iterations = 0;          ///< iterations accepted
   SmootherStop stop = SmootherStop::kIterations;
-  std::vector<double> average_curvature;   ///< eq. 11 per accepted iterate, [1/m]
+  std::vector<double> average_curvature;     ///< eq. 11 per accepted iterate, [1/m]
   std::vector<std::vector<Point2>> history;  ///< accepted iterates (if requested), oldest first
 };
 

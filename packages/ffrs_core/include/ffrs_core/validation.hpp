@@ -15,23 +15,23 @@ namespace ffrs {
 
 /// @brief Limits a path must satisfy.
 struct ValidationParams {
-  double kappa_max = 0.2;          ///< [1/m] no point may exceed it (strict)
-  double max_spacing = 1.0;        ///< [m] longest segment
+  double kappa_max = 0.2;            ///< [1/m] no point may exceed it (strict)
+  double max_spacing = 1.0;          ///< [m] longest segment
   double position_tolerance = 1e-6;  ///< [m] first/last point vs start/goal
-  double collision_step = 0.05;    ///< [m] footprint poses along each segment
-  double max_heading_error = 0.1;  ///< [rad] first/last segment vs start/goal yaw
+  double collision_step = 0.05;      ///< [m] footprint poses along each segment
+  double max_heading_error = 0.1;    ///< [rad] first/last segment vs start/goal yaw
 };
 
 /// @brief What validation found; `ok` is true only when nothing failed.
 struct ValidationReport {
   bool ok = false;
-  std::string reason;            ///< first failure, human-readable
-  double max_kappa = 0.0;        ///< [1/m] max of the turning-angle curvature (eq. 2)
-  double max_menger = 0.0;       ///< [1/m] max Menger curvature 4A/(abc)
+  std::string reason;       ///< first failure, human-readable
+  double max_kappa = 0.0;   ///< [1/m] max of the turning-angle curvature (eq. 2)
+  double max_menger = 0.0;  ///< [1/m] max Menger curvature 4A/(abc)
   int over_kappa_points = 0;
   bool collision = false;
   bool reverse = false;
-  double max_segment = 0.0;      ///< [m]
+  double max_segment = 0.0;          ///< [m]
   double start_heading_error = 0.0;  ///< [rad] first segment vs start yaw
   double goal_heading_error = 0.0;   ///< [rad] last segment vs goal yaw
 };

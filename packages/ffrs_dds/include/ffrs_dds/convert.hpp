@@ -16,19 +16,19 @@
 
 #include "ffrs_core/grid_map.hpp"
 #include "ffrs_core/types.hpp"
-#include "geometry_msgs/msg/Pose.h"
-#include "nav_msgs/msg/OccupancyGrid.h"
-#include "geometry_msgs/msg/PoseStamped.h"
-#include "nav_msgs/msg/Path.h"
 #include "ffrs_msgs/msg/Mission.h"
 #include "ffrs_msgs/msg/PlanRequest.h"
+#include "geometry_msgs/msg/Pose.h"
+#include "geometry_msgs/msg/PoseStamped.h"
+#include "nav_msgs/msg/OccupancyGrid.h"
+#include "nav_msgs/msg/Path.h"
 
 namespace ffrs::dds {
 
 /// @brief Limits applied to incoming maps.
 struct MapLimits {
   std::int64_t max_cells = 50'000'000;  ///< larger maps are rejected before any allocation
-  int occupied_threshold = 65;           ///< [%] cells at or above are blocked; -1 is blocked
+  int occupied_threshold = 65;          ///< [%] cells at or above are blocked; -1 is blocked
   /// [bytes] memory a map may need in the planner (estimated as kMapBytesPerCell per cell,
   /// checked before any allocation); default 1 GiB
   std::int64_t max_memory = std::int64_t{1} << 30;
@@ -85,8 +85,8 @@ inline constexpr std::size_t kMaxIdLength = 256;
 struct PlanRequestFields {
   std::string request_id, robot_id, smoother;  ///< smoother: "", "original" or "proposed"
   bool has_start = false;
-  Pose2D start{}, goal{};   ///< [m, rad]
-  double time_budget = 0;   ///< [s] in [0, 60], 0: the configured budget
+  Pose2D start{}, goal{};  ///< [m, rad]
+  double time_budget = 0;  ///< [s] in [0, 60], 0: the configured budget
 };
 
 /// @brief Why a PlanRequest was refused: the reason and the ids to answer under (cut to 64
@@ -108,12 +108,12 @@ std::optional<PlanRequestFields> request_from_msg(const ffrs_msgs_msg_dds__PlanR
 /// @brief The validated content of a Mission (its id and the coordinator's state are checked
 /// by the coordinator). Optional numbers are 0 when the message asks for the default.
 struct MissionFields {
-  Pose2D target{};                     ///< [m, rad] the shooter's pose at the fire
-  Point2 water_source{};               ///< [m]
+  Pose2D target{};        ///< [m, rad] the shooter's pose at the fire
+  Point2 water_source{};  ///< [m]
   bool water_source_has_heading = false;
-  double water_source_yaw = 0.0;       ///< [rad], when water_source_has_heading
-  double hose_length = 0.0;            ///< [m], 0: default (300)
-  double gap_min = 0.0, gap_max = 0.0; ///< [m], 0: default
+  double water_source_yaw = 0.0;                 ///< [rad], when water_source_has_heading
+  double hose_length = 0.0;                      ///< [m], 0: default (300)
+  double gap_min = 0.0, gap_max = 0.0;           ///< [m], 0: default
   double shooter_speed = 0.0, hose_speed = 0.0;  ///< [m/s], 0: default
 };
 

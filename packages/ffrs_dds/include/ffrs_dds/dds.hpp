@@ -60,13 +60,13 @@ using Qos = std::unique_ptr<dds_qos_t, void (*)(dds_qos_t*)>;
 
 /// @brief The QoS profiles of ffrs (ROS 2 compatible; see the README's topic table).
 enum class Profile {
-  kMap,       ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: late joiners receive the map
-  kPlan,      ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: a robot (re)starting gets its plan
-  kCommand,   ///< RELIABLE, VOLATILE, KEEP_LAST 1000: requests (none lost in bursts)
-  kStatus,    ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1000: statuses; a reader that matched
-              ///< just now still gets the answer written a moment ago
-  kGoal,      ///< RELIABLE, VOLATILE, KEEP_LAST 10: what rviz2 publishes goals with
-  kPose,      ///< RELIABLE, VOLATILE, KEEP_LAST 1: robot poses, latest wins
+  kMap,      ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: late joiners receive the map
+  kPlan,     ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: a robot (re)starting gets its plan
+  kCommand,  ///< RELIABLE, VOLATILE, KEEP_LAST 1000: requests (none lost in bursts)
+  kStatus,   ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1000: statuses; a reader that matched
+             ///< just now still gets the answer written a moment ago
+  kGoal,     ///< RELIABLE, VOLATILE, KEEP_LAST 10: what rviz2 publishes goals with
+  kPose,     ///< RELIABLE, VOLATILE, KEEP_LAST 1: robot poses, latest wins
 };
 /// @brief A QoS choice as configured (reliability, durability, history depth).
 struct QosSpec {

@@ -47,8 +47,7 @@ struct PlannerNodeConfig {
 };
 
 /// @brief Parses YAML text into `cfg` (starting from its current values).
-bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
-                          std::string* error);
+bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg, std::string* error);
 
 /// @brief Reads a YAML file; false with a message naming the file and the key on error.
 bool load_planner_config(const std::string& path, PlannerNodeConfig* cfg, std::string* error);

@@ -27,9 +27,19 @@ namespace ffrs::dds {
 
 /// @brief Status codes of ffrs_msgs/PlanStatus (see idl/ffrs_msgs/msg/PlanStatus.idl).
 enum class StatusCode : std::uint8_t {
-  kOk = 0, kInvalidInput = 1, kStartOutsideMap = 2, kGoalOutsideMap = 3, kStartInCollision = 4,
-  kGoalInCollision = 5, kNoPath = 6, kTimeout = 7, kInvalidPath = 8, kSuperseded = 9,
-  kNoMap = 10, kBadMap = 11, kAccepted = 12,
+  kOk = 0,
+  kInvalidInput = 1,
+  kStartOutsideMap = 2,
+  kGoalOutsideMap = 3,
+  kStartInCollision = 4,
+  kGoalInCollision = 5,
+  kNoPath = 6,
+  kTimeout = 7,
+  kInvalidPath = 8,
+  kSuperseded = 9,
+  kNoMap = 10,
+  kBadMap = 11,
+  kAccepted = 12,
 };
 const char* to_string(StatusCode c);
 StatusCode status_code(PlanStatus s);

@@ -9,9 +9,9 @@
 #include <memory>
 #include <string>
 
-#include "ffrs_core/path_metrics.hpp"
 #include "ffrs_coordinator/geometry.hpp"
 #include "ffrs_coordinator/mission_planner.hpp"
+#include "ffrs_core/path_metrics.hpp"
 #include "ffrs_io/curvature.hpp"
 #include "ffrs_io/map_io.hpp"
 
@@ -88,8 +88,8 @@ void expect_good_plan(const fc::MissionPlan& p, const fc::MissionRequest& r,
 
   // 1. Shooter route to the exact target pose and heading.
   expect_valid_route(map, fs, p.shooter_route, r.shooter_pose, r.target, "shooter route");
-  const ffrs::PathEvaluation es = ffrs::evaluate_path(map, fs, 0.2, p.shooter_route,
-                                                      r.shooter_pose, r.target);
+  const ffrs::PathEvaluation es =
+      ffrs::evaluate_path(map, fs, 0.2, p.shooter_route, r.shooter_pose, r.target);
   EXPECT_LT(es.goal_heading_err_deg, 1.0);
   EXPECT_DOUBLE_EQ(p.shooter_route.back().x, r.target.x);
   EXPECT_DOUBLE_EQ(p.shooter_route.back().y, r.target.y);
@@ -199,8 +199,7 @@ void expect_good_plan(const fc::MissionPlan& p, const fc::MissionRequest& r,
   EXPECT_LE(std::hypot(hose.back().x - r.water_source.x, hose.back().y - r.water_source.y),
             cfg.source_tolerance + 1e-9);
   EXPECT_NEAR(p.hose_end_distance,
-              std::hypot(hose.back().x - r.water_source.x, hose.back().y - r.water_source.y),
-              1e-9);
+              std::hypot(hose.back().x - r.water_source.x, hose.back().y - r.water_source.y), 1e-9);
   // The hose lies along the rollback track after its touchdown point.
   const Path& rb = p.rollback_route;
   const std::size_t k = p.laid_hose.touchdown_index;
@@ -286,10 +285,12 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 TEST_F(PlantMission, TargetFacingBackTurnsRoundThroughAViaPose) {
-  // The shooter must loop to face south-west at the target, so its rear faces away from the
-  // source: the direct rollback wraps round the shooter too tightly for the hose (5 m bend
-  // radius); turning round through a via pose behind the coupling gives a valid hose.
-  fc::MissionRequest r = mission({15.440, 96.605, deg(-133.28)}, {19.718, 9.412});
+  // The shooter must loop to face west-south-west at the target, so its rear faces away from
+  // the source: the direct rollback wraps round the shooter too tightly for the hose (5 m bend
+  // radius); turning round through a via pose behind the coupling gives a valid hose. (Found by
+  // a seeded random search over targets; the planner's path shapes decide which targets need
+  // the via pose, so a planner change can move this case.)
+  fc::MissionRequest r = mission({32.302, 81.078, deg(-153.93)}, {19.718, 9.412});
   r.shooter_pose = {42.594, 10.417, deg(-25.78)};
   r.hose_pose = {23.095, 6.300, deg(157.39)};
   const fc::MissionPlan p = mp->plan(r);
@@ -504,3 +505,4 @@ TEST(CorridorMission, EnclosedWaterSourceIsRejected) {
   EXPECT_EQ(p.reason.find("inside an obstacle"), std::string::npos) << p.reason;
   EXPECT_FALSE(p.shooter_route.empty());  // the routes were fine
 }
+

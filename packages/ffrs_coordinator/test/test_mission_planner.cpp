@@ -505,4 +505,3 @@ TEST(CorridorMission, EnclosedWaterSourceIsRejected) {
   EXPECT_EQ(p.reason.find("inside an obstacle"), std::string::npos) << p.reason;
   EXPECT_FALSE(p.shooter_route.empty());  // the routes were fine
 }
-

@@ -236,7 +236,6 @@ void ReachabilityCertifier::step_neighbours(const CertificateCell& c, int dir,
 void ReachabilityCertifier::expand(const CertificateCell& c, const std::vector<OffsetBox>& boxes,
                                    std::vector<CertificateCell>* out) const {
   const double hu = p_.cell, hv = p_.cell_across;
-  const double th = c.k * dtheta_;
   // Cell centre relative to the map origin, in the cell's own (heading) frame.
   const double cu = (c.iu + 0.5) * hu, cv = (c.iv + 0.5) * hv;
   for (const OffsetBox& b : boxes) {

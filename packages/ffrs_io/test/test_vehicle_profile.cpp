@@ -44,6 +44,33 @@ TEST(VehicleProfile, OmittedKeysKeepTheStartingValues) {
   EXPECT_DOUBLE_EQ(v.params.robot.footprint.length, ffrs::PlannerParams{}.robot.footprint.length);
 }
 
+TEST(VehicleProfile, ShortcutKeysAreReadAndRangeChecked) {
+  VehicleProfile v;
+  std::string err;
+  ASSERT_TRUE(parse_vehicle_profile(
+      "planner: {search: {shortcut_passes: 3, shortcut_gentle_factor: 1.5}}\n", &v, &err))
+      << err;
+  EXPECT_EQ(v.params.search.shortcut_passes, 3);
+  EXPECT_DOUBLE_EQ(v.params.search.shortcut_gentle_factor, 1.5);
+  // A gentle factor of 1 or less means the search radius only; it is allowed.
+  ASSERT_TRUE(parse_vehicle_profile("planner: {search: {shortcut_gentle_factor: 0}}\n", &v, &err))
+      << err;
+  EXPECT_DOUBLE_EQ(v.params.search.shortcut_gentle_factor, 0.0);
+  for (const char* bad : {"planner: {search: {shortcut_passes: 0}}\n",
+                          "planner: {search: {shortcut_passes: 11}}\n"}) {
+    EXPECT_FALSE(parse_vehicle_profile(bad, &v, &err)) << bad;
+    EXPECT_NE(err.find("planner.search.shortcut_passes"), std::string::npos) << err;
+  }
+  for (const char* bad : {"planner: {search: {shortcut_gentle_factor: -0.5}}\n",
+                          "planner: {search: {shortcut_gentle_factor: 10.5}}\n",
+                          "planner: {search: {shortcut_gentle_factor: .nan}}\n"}) {
+    EXPECT_FALSE(parse_vehicle_profile(bad, &v, &err)) << bad;
+    EXPECT_NE(err.find("planner.search.shortcut_gentle_factor"), std::string::npos) << err;
+  }
+  // A rejected profile leaves the last accepted values.
+  EXPECT_DOUBLE_EQ(v.params.search.shortcut_gentle_factor, 0.0);
+}
+
 TEST(VehicleProfile, ErrorsNameTheKeyAndLeaveTheProfileUnchanged) {
   VehicleProfile v;
   v.name = "before";

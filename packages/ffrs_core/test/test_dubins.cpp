@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "ffrs_core/dubins.hpp"
 
@@ -47,6 +51,34 @@ TEST(Dubins, KnownLengths) {
 TEST(Dubins, RejectsNonFinite) {
   EXPECT_FALSE(dubins_shortest({std::nan(""), 0, 0}, {1, 1, 0}, 5.0).valid);
   EXPECT_FALSE(dubins_shortest({0, 0, 0}, {1, 1, 0}, -1.0).valid);
+}
+
+// The angle wraps avoid std::fmod for the usual range; they must still agree with it bit for bit
+// (sign of zero included), so that the search's results do not depend on the shortcut.
+TEST(Angles, WrapsMatchTheLibraryRemainderBitForBit) {
+  auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  auto ref_mod2pi = [](double a) {
+    a = std::fmod(a, kTwoPi);
+    return a < 0.0 ? a + kTwoPi : a;
+  };
+  auto ref_normalize = [](double a) {
+    a = std::fmod(a + kPi, kTwoPi);
+    if (a <= 0.0) a += kTwoPi;
+    return a - kPi;
+  };
+  std::vector<double> xs = {0.0, -0.0, kPi, -kPi, kTwoPi, -kTwoPi, 2 * kTwoPi, -2 * kTwoPi,
+                            std::nextafter(kTwoPi, 0.0), std::nextafter(-kTwoPi, 0.0),
+                            std::nextafter(2 * kTwoPi, 0.0), 1e-300, -1e-300, 1e6, -1e6};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-30.0, 30.0);
+  for (int k = 0; k < 200000; ++k) xs.push_back(u(rng));
+  for (double x : xs) {
+    ASSERT_TRUE(same_bits(fmod_two_pi(x), std::fmod(x, kTwoPi))) << x;
+    ASSERT_TRUE(same_bits(mod2pi(x), ref_mod2pi(x))) << x;
+    ASSERT_TRUE(same_bits(normalize_angle(x), ref_normalize(x))) << x;
+  }
+  EXPECT_TRUE(std::isnan(mod2pi(std::numeric_limits<double>::infinity())));
+  EXPECT_TRUE(std::isnan(normalize_angle(std::nan(""))));
 }
 
 }  // namespace

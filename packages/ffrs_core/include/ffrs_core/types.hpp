@@ -28,16 +28,28 @@ using Path = std::vector<Pose2D>;
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kTwoPi = 2.0 * kPi;
 
+/// @brief std::fmod(a, kTwoPi), bit for bit, without the library call for |a| < 4 pi (where the
+/// remainder is a or a -/+ kTwoPi, both exact by Sterbenz's lemma); other values use std::fmod.
+inline double fmod_two_pi(double a) {
+  if (a >= kTwoPi) return a < 2.0 * kTwoPi ? a - kTwoPi : std::fmod(a, kTwoPi);
+  if (a <= -kTwoPi) {
+    if (a <= -2.0 * kTwoPi) return std::fmod(a, kTwoPi);
+    const double r = a + kTwoPi;
+    return r == 0.0 ? -0.0 : r;  // the remainder keeps the sign of a
+  }
+  return a;  // also NaN, as std::fmod would return it
+}
+
 /// @brief Wraps an angle to (-pi, pi] [rad].
 inline double normalize_angle(double a) {
-  a = std::fmod(a + kPi, kTwoPi);
+  a = fmod_two_pi(a + kPi);
   if (a <= 0.0) a += kTwoPi;
   return a - kPi;
 }
 
 /// @brief Wraps an angle to [0, 2 pi) [rad].
 inline double mod2pi(double a) {
-  a = std::fmod(a, kTwoPi);
+  a = fmod_two_pi(a);
   if (a < 0.0) a += kTwoPi;
   return a;
 }

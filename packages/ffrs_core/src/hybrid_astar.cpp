@@ -99,6 +99,16 @@ struct Primitive {
   double end_dx, end_dy, end_dyaw;
 };
 
+// A primitive of the enclosure check with its trigonometry done once: the end pose in the
+// start's frame when driven forward, and the heading rotation per checked pose.
+struct CheckPrimitive {
+  double kappa;               // [1/m]
+  double length;              // [m]
+  int n;                      // checked poses along it (the end included)
+  double end_dx, end_dy;      // [m] forward end offset in the start frame
+  double step_cos, step_sin;  // rotation of the heading per checked pose, driven forward
+};
+
 }  // namespace
 
 struct HybridAStar::Impl {
@@ -111,9 +121,8 @@ struct HybridAStar::Impl {
   std::shared_ptr<ObstacleHeuristic> heur;
   ObstacleHeuristic& h2d;
   std::vector<Primitive> prims;
-  std::vector<ArcSegment> check_prims;                  // finer primitives of the enclosure check
+  std::vector<CheckPrimitive> check_prims;              // finer primitives of the enclosure check
   std::shared_ptr<const CollisionChecker> enc_checker;  // enclosure check model
-  double enc_step = 0.1;
   std::size_t sparse_stride = 1;  // samples per check of the backward reachability search
   std::vector<Node> nodes;
   std::vector<OpenItem> open;
@@ -176,11 +185,24 @@ struct HybridAStar::Impl {
 
   void set_enclosure(std::shared_ptr<const CollisionChecker> c, double k, double step) {
     enc_checker = std::move(c);
-    enc_step = step;
     check_prims.clear();
     const int levels = 3 * p.curvature_steps;
     const double check_len = std::max(p.step / 1.5, 1.5 * 0.70710678 * p.xy_resolution);
-    for (int k2 = -levels; k2 <= levels; ++k2) check_prims.push_back({k * k2 / levels, check_len});
+    // Poses at most 0.35 m apart: sparser than the model's own step, so the set can only grow (a
+    // verdict "enclosed" stays sound) and a thin wall still stops the footprint.
+    const int n = std::max(1, static_cast<int>(std::ceil(check_len / std::max(step, 0.35))));
+    for (int k2 = -levels; k2 <= levels; ++k2) {
+      CheckPrimitive cp{};
+      cp.kappa = k * k2 / levels;
+      cp.length = check_len;
+      cp.n = n;
+      const Pose2D e = propagate({0, 0, 0}, cp.kappa, check_len);
+      cp.end_dx = e.x;
+      cp.end_dy = e.y;
+      cp.step_cos = std::cos(cp.kappa * check_len / n);
+      cp.step_sin = std::sin(cp.kappa * check_len / n);
+      check_prims.push_back(cp);
+    }
   }
 
   std::uint64_t check_bin_of(double x, double y, double yaw) const {
@@ -246,8 +268,13 @@ struct HybridAStar::Impl {
   static bool arc_free(const CollisionChecker& chk, const Pose2D& p, double c0, double s0,
                        double kappa, double length, int n) {
     const double ds = length / n;
+    return arc_free(chk, p, c0, s0, kappa, length, n, std::cos(kappa * ds), std::sin(kappa * ds));
+  }
+  // Same with the heading rotation per pose (cos and sin of kappa * length / n) given.
+  static bool arc_free(const CollisionChecker& chk, const Pose2D& p, double c0, double s0,
+                       double kappa, double length, int n, double cd, double sd) {
+    const double ds = length / n;
     const bool straight = std::abs(kappa * length) < 1e-9;
-    const double cd = std::cos(kappa * ds), sd = std::sin(kappa * ds);
     double c = c0, s = s0;
     for (int k = 1; k <= n; ++k) {
       double x, y;
@@ -458,18 +485,19 @@ struct HybridAStar::Impl {
       }
       const Pose2D q = back_queue[head++];
       const double qc = std::cos(q.yaw), qs = std::sin(q.yaw);
-      for (const ArcSegment& pr : check_prims) {
+      for (const CheckPrimitive& pr : check_prims) {
         // Driving the primitive backwards: a predecessor state that reaches q going forward.
-        const Pose2D r = propagate(q, pr.kappa, dir * pr.length);
+        // Backwards the end offset mirrors along the heading and the rotation reverses.
+        const double ex = dir * pr.end_dx, ey = pr.end_dy;
+        const Pose2D r{q.x + qc * ex - qs * ey, q.y + qs * ex + qc * ey,
+                       normalize_angle(q.yaw + dir * pr.kappa * pr.length)};
         // Outside the map a pose is never free; its bin index would not be representable.
         if (!enc_checker->map().grid.contains(r.x, r.y)) continue;
         const std::uint64_t b = check_bin_of(r.x, r.y, r.yaw);
         if (back_bins.find(b) >= 0) continue;
-        // Poses at most 0.35 m apart: sparser than the model's own step, so the set can only
-        // grow (a verdict "enclosed" stays sound) and a thin wall still stops the footprint.
-        const int n =
-            std::max(1, static_cast<int>(std::ceil(pr.length / std::max(enc_step, 0.35))));
-        if (!arc_free(*enc_checker, q, qc, qs, pr.kappa, dir * pr.length, n)) continue;
+        if (!arc_free(*enc_checker, q, qc, qs, pr.kappa, dir * pr.length, pr.n, pr.step_cos,
+                      dir * pr.step_sin))
+          continue;
         if (b == start_bin) {
           *visited = back_bins.size();
           return false;

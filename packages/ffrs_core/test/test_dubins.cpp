@@ -66,9 +66,21 @@ TEST(Angles, WrapsMatchTheLibraryRemainderBitForBit) {
     if (a <= 0.0) a += kTwoPi;
     return a - kPi;
   };
-  std::vector<double> xs = {0.0, -0.0, kPi, -kPi, kTwoPi, -kTwoPi, 2 * kTwoPi, -2 * kTwoPi,
-                            std::nextafter(kTwoPi, 0.0), std::nextafter(-kTwoPi, 0.0),
-                            std::nextafter(2 * kTwoPi, 0.0), 1e-300, -1e-300, 1e6, -1e6};
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            kPi,
+                            -kPi,
+                            kTwoPi,
+                            -kTwoPi,
+                            2 * kTwoPi,
+                            -2 * kTwoPi,
+                            std::nextafter(kTwoPi, 0.0),
+                            std::nextafter(-kTwoPi, 0.0),
+                            std::nextafter(2 * kTwoPi, 0.0),
+                            1e-300,
+                            -1e-300,
+                            1e6,
+                            -1e6};
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-30.0, 30.0);
   for (int k = 0; k < 200000; ++k) xs.push_back(u(rng));

@@ -86,6 +86,26 @@ bool CollisionChecker::pose_free_cs(double x, double y, double c, double s) cons
   return exact_free(cx, cy, c, s);
 }
 
+double CollisionChecker::clearance_bound(double x, double y, double c, double s) const {
+  const GridMap& g = map_->grid;
+  const double cx = x + center_off_ * c;
+  const double cy = y + center_off_ * s;
+  const int ci = g.cell_x(cx);
+  const int cj = g.cell_y(cy);
+  if (!g.in_bounds(ci, cj) || g.blocked(ci, cj)) return 0.0;
+  // As in pose_free_cs: distance field at the cell centre, minus the point's offset from it,
+  // minus the half diagonal of a blocked square, minus the circumscribed radius.
+  const Point2 cc = g.cell_center(ci, cj);
+  return map_->distance.distance(ci, cj) - 0.70710678118654752 * g.resolution() -
+         std::hypot(cx - cc.x, cy - cc.y) - circ_r_;
+}
+
+double CollisionChecker::corner_radius() const {
+  const double ahead =
+      std::max(std::abs(center_off_ + half_len_), std::abs(center_off_ - half_len_));
+  return std::hypot(ahead, half_wid_);
+}
+
 bool CollisionChecker::exact_free(double cx, double cy, double c, double s) const {
   const GridMap& g = map_->grid;
   const double res = g.resolution();

@@ -124,6 +124,9 @@ struct HybridAStar::Impl {
   std::vector<CheckPrimitive> check_prims;              // finer primitives of the enclosure check
   std::shared_ptr<const CollisionChecker> enc_checker;  // enclosure check model
   std::size_t sparse_stride = 1;  // samples per check of the backward reachability search
+  // [m] upper bound on the path length of any footprint point along one primitive: a state with
+  // more clearance than this has every primitive free without checking them.
+  double prim_sweep = 0.0;
   std::vector<Node> nodes;
   std::vector<OpenItem> open;
   BinTable bins;
@@ -177,6 +180,9 @@ struct HybridAStar::Impl {
       prims.push_back(std::move(pr));
     }
     sparse_stride = static_cast<std::size_t>(std::max(1.0, std::floor(0.4 / check_step)));
+    // A body point at distance r from the rear axle moves at most (1 + kappa r) times as fast as
+    // the rear axle (rigid motion at curvature kappa).
+    prim_sweep = p.step * (1.0 + kappa * checker->corner_radius()) + 1e-6;
     // The enclosure check must not call a reachable goal enclosed: it uses three times the
     // curvature levels and bins of half the size and heading; its step stays 1.5 bin diagonals
     // long so that every primitive leaves its bin.
@@ -655,8 +661,10 @@ struct HybridAStar::Impl {
       }
 
       const Node base = cur;  // copy: nodes may reallocate below
+      const double c = std::cos(base.yaw), s = std::sin(base.yaw);
+      // Far from obstacles every primitive is free (same verdict as checking its samples).
+      const bool all_free = checker->clearance_bound(base.x, base.y, c, s) > prim_sweep;
       for (const Primitive& pr : prims) {
-        const double c = std::cos(base.yaw), s = std::sin(base.yaw);
         const double nx = base.x + c * pr.end_dx - s * pr.end_dy;
         const double ny = base.y + s * pr.end_dx + c * pr.end_dy;
         double nyaw = base.yaw + pr.end_dyaw;  // |end_dyaw| < pi: one wrap suffices
@@ -670,7 +678,7 @@ struct HybridAStar::Impl {
           const Node& e = nodes[existing];
           if (e.closed || e.g <= g) continue;
         }
-        if (!primitive_free(base.x, base.y, base.yaw, pr)) continue;
+        if (!all_free && !primitive_free(base.x, base.y, base.yaw, pr)) continue;
         const double h = heuristic(nx, ny, nyaw, goal);
         if (!std::isfinite(h)) continue;
         const std::int32_t idx = static_cast<std::int32_t>(nodes.size());

@@ -59,6 +59,15 @@ class CollisionChecker {
   /// Same with the heading given as its cosine and sine (saves the trigonometry in hot loops).
   bool pose_free_cs(double x, double y, double cos_yaw, double sin_yaw) const;
 
+  /// Lower bound [m] on the distance from the inflated footprint at the pose (heading given as
+  /// cosine and sine) to every blocked cell and to the map's edge, from the distance field and
+  /// the circumscribed circle; 0 or less when it cannot tell. Every pose the footprint reaches by
+  /// moving each of its points less than this is free.
+  double clearance_bound(double x, double y, double cos_yaw, double sin_yaw) const;
+  /// Largest distance [m] from the rear-axle point (the pose) to a point of the inflated
+  /// footprint.
+  double corner_radius() const;
+
   /// Poses every `step` [m] (and both ends) along the straight segment a->b, each with the
   /// segment's heading; true when all are free. This is the bench README's collision metric.
   bool segment_free(Point2 a, Point2 b, double step) const;

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "ffrs_core/collision_checker.hpp"
+#include "ffrs_core/dubins.hpp"
 #include "test_util.hpp"
 
 namespace ffrs {
@@ -113,6 +114,54 @@ TEST(CollisionChecker, SideOverlapAndMapEdge) {
   // Segment check finds the obstacle between free ends.
   EXPECT_FALSE(cc.segment_free({3.0, 5.0}, {17.0, 5.0}, 0.05));
   EXPECT_TRUE(cc.segment_free({3.0, 3.0}, {3.0, 12.0}, 0.05));
+}
+
+TEST(CollisionChecker, CornerRadiusOfTheInflatedFootprint) {
+  auto ctx = test::make_context(test::make_grid(10, 10, 1.0));
+  // Defaults 3 m x 2 m, rear overhang 0.5 m: the front corners are 2.5 m ahead, 1 m aside.
+  EXPECT_NEAR(CollisionChecker(ctx, Footprint{}, 0.0).corner_radius(), std::hypot(2.5, 1.0), 1e-12);
+  EXPECT_NEAR(CollisionChecker(ctx, Footprint{}, 0.15).corner_radius(), std::hypot(2.65, 1.15),
+              1e-12);
+  // A long rear overhang puts the far corners behind the axle.
+  EXPECT_NEAR(CollisionChecker(ctx, Footprint{4.0, 2.0, 3.5}, 0.0).corner_radius(),
+              std::hypot(3.5, 1.0), 1e-12);
+}
+
+// The search skips the sample checks of every primitive from a state whose clearance bound
+// exceeds the primitive's point sweep: the bound must be conservative.
+TEST(CollisionChecker, ClearanceBoundIsConservative) {
+  const GridMap g =
+      test::make_grid(60, 40, 1.0, {{10, 12, 10, 11}, {30, 31, 0, 25}, {45, 50, 20, 24}});
+  auto ctx = test::make_context(g);
+  const double margin = 0.15;
+  const CollisionChecker cc(ctx, Footprint{}, margin);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(0.0, 60.0), uy(0.0, 40.0), uyaw(-kPi, kPi), u01(0, 1);
+  int positive = 0, arcs = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Pose2D q{ux(rng), uy(rng), uyaw(rng)};
+    const double b = cc.clearance_bound(q.x, q.y, std::cos(q.yaw), std::sin(q.yaw));
+    if (b <= 0.0) continue;
+    ++positive;
+    ASSERT_TRUE(cc.pose_free(q)) << q.x << " " << q.y << " " << q.yaw;
+    // Clearance b: the footprint grown by 0.7 b on every side (corners 0.99 b out) is free too.
+    const CollisionChecker grown(ctx, Footprint{}, margin + 0.7 * b);
+    ASSERT_TRUE(grown.pose_free(q)) << q.x << " " << q.y << " " << q.yaw << " b " << b;
+    // Any arc whose point sweep L (1 + |kappa| r) stays below b is free at every pose.
+    const double kappa = (2.0 * u01(rng) - 1.0) * 0.2;
+    const double len = 0.999 * b / (1.0 + std::abs(kappa) * cc.corner_radius());
+    for (int s = 1; s <= 40; ++s) {
+      ASSERT_TRUE(cc.pose_free(propagate(q, kappa, len * s / 40.0)))
+          << q.x << " " << q.y << " " << q.yaw << " kappa " << kappa << " len " << len;
+    }
+    ++arcs;
+  }
+  // The bound is useful: it clears a fair share of random poses on this sparse map.
+  EXPECT_GT(positive, 1000);
+  EXPECT_EQ(arcs, positive);
+  // And it is never positive where the footprint collides or leaves the map.
+  EXPECT_LE(cc.clearance_bound(11.0, 10.5, 1.0, 0.0), 0.0);
+  EXPECT_LE(cc.clearance_bound(59.5, 20.0, 1.0, 0.0), 0.0);
 }
 
 }  // namespace

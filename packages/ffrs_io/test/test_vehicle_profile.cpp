@@ -33,6 +33,22 @@ TEST(VehicleProfile, ShippedProfilesLoadAndDiffer) {
   EXPECT_EQ(truck.params.smoother.mode, ffrs::SmootherMode::kProposed);
 }
 
+// The benchmark-only profiles of config/bench load, and keep their finer search settings.
+TEST(VehicleProfile, BenchmarkProfilesLoad) {
+  VehicleProfile near, thorough;
+  std::string err;
+  ASSERT_TRUE(load_vehicle_profile(profile_path("../bench/near_optimal"), &near, &err)) << err;
+  ASSERT_TRUE(load_vehicle_profile(profile_path("../bench/thorough"), &thorough, &err)) << err;
+  EXPECT_EQ(near.name, "near_optimal");
+  EXPECT_EQ(thorough.name, "thorough");
+  EXPECT_DOUBLE_EQ(near.params.search.heuristic_weight, 1.0);
+  EXPECT_DOUBLE_EQ(thorough.params.search.heuristic_weight, 1.0);
+  EXPECT_EQ(thorough.params.search.heading_bins, 144);
+  EXPECT_DOUBLE_EQ(thorough.params.search.xy_resolution, 0.5);
+  EXPECT_DOUBLE_EQ(thorough.params.search.time_budget, 30.0);
+  EXPECT_LT(thorough.params.search.step, near.params.search.step);
+}
+
 TEST(VehicleProfile, OmittedKeysKeepTheStartingValues) {
   VehicleProfile v;
   v.params.search.heading_bins = 48;

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <memory>
 
 namespace ffrs {
 namespace {
@@ -77,6 +78,29 @@ struct Node {
   bool closed;
 };
 
+// Append-only node store in fixed chunks: growing never copies the nodes (a vector's doubling
+// copies all of them at once, tens of milliseconds for a large search, which can land after the
+// deadline). Chunks are kept between searches; references stay valid while it grows.
+template <class T>
+class ChunkedList {
+ public:
+  void clear() { size_ = 0; }
+  std::size_t size() const { return size_; }
+  T& operator[](std::size_t i) { return chunks_[i >> kShift][i & kMask]; }
+  const T& operator[](std::size_t i) const { return chunks_[i >> kShift][i & kMask]; }
+  void push_back(const T& v) {
+    if ((size_ >> kShift) == chunks_.size()) chunks_.push_back(std::make_unique<T[]>(kChunk));
+    (*this)[size_++] = v;
+  }
+
+ private:
+  static constexpr std::size_t kShift = 14;
+  static constexpr std::size_t kChunk = std::size_t{1} << kShift;
+  static constexpr std::size_t kMask = kChunk - 1;
+  std::vector<std::unique_ptr<T[]>> chunks_;
+  std::size_t size_ = 0;
+};
+
 struct OpenItem {
   double f;
   double h;
@@ -127,7 +151,7 @@ struct HybridAStar::Impl {
   // [m] upper bound on the path length of any footprint point along one primitive: a state with
   // more clearance than this has every primitive free without checking them.
   double prim_sweep = 0.0;
-  std::vector<Node> nodes;
+  ChunkedList<Node> nodes;
   std::vector<OpenItem> open;
   BinTable bins;
   BinTable back_bins;  // enclosure check
@@ -660,7 +684,7 @@ struct HybridAStar::Impl {
         }
       }
 
-      const Node base = cur;  // copy: nodes may reallocate below
+      const Node base = cur;  // copy: the loop below appends to nodes
       const double c = std::cos(base.yaw), s = std::sin(base.yaw);
       // Far from obstacles every primitive is free (same verdict as checking its samples).
       const bool all_free = checker->clearance_bound(base.x, base.y, c, s) > prim_sweep;

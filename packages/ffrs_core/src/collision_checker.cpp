@@ -56,6 +56,8 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const MapContext> map,
   half_wid_ = 0.5 * footprint_.width + margin_;
   center_off_ = footprint_.center_offset();
   circ_r_ = std::hypot(half_len_, half_wid_);
+  corner_r_ = std::hypot(
+      std::max(std::abs(center_off_ + half_len_), std::abs(center_off_ - half_len_)), half_wid_);
 }
 
 bool CollisionChecker::pose_free(const Pose2D& pose) const {
@@ -67,6 +69,12 @@ bool CollisionChecker::pose_free(double x, double y, double yaw) const {
 }
 
 bool CollisionChecker::pose_free_cs(double x, double y, double c, double s) const {
+  return pose_free_clearance(x, y, c, s, nullptr);
+}
+
+bool CollisionChecker::pose_free_clearance(double x, double y, double c, double s,
+                                           double* clearance) const {
+  if (clearance) *clearance = 0.0;
   const GridMap& g = map_->grid;
   const double cx = x + center_off_ * c;
   const double cy = y + center_off_ * s;
@@ -81,7 +89,11 @@ bool CollisionChecker::pose_free_cs(double x, double y, double c, double s) cons
   const double room = map_->distance.distance(ci, cj) - 0.70710678118654752 * res - circ_r_;
   if (room > 0.0) {
     const double ox = cx - cc.x, oy = cy - cc.y;
-    if (ox * ox + oy * oy < room * room) return true;
+    const double off2 = ox * ox + oy * oy;
+    if (off2 < room * room) {
+      if (clearance) *clearance = room - std::sqrt(off2);
+      return true;
+    }
   }
   return exact_free(cx, cy, c, s);
 }
@@ -98,12 +110,6 @@ double CollisionChecker::clearance_bound(double x, double y, double c, double s)
   const Point2 cc = g.cell_center(ci, cj);
   return map_->distance.distance(ci, cj) - 0.70710678118654752 * g.resolution() -
          std::hypot(cx - cc.x, cy - cc.y) - circ_r_;
-}
-
-double CollisionChecker::corner_radius() const {
-  const double ahead =
-      std::max(std::abs(center_off_ + half_len_), std::abs(center_off_ - half_len_));
-  return std::hypot(ahead, half_wid_);
 }
 
 bool CollisionChecker::exact_free(double cx, double cy, double c, double s) const {

@@ -121,7 +121,14 @@ struct Primitive {
   };
   std::vector<Sample> samples;  // excluding the start pose, including the end pose
   double end_dx, end_dy, end_dyaw;
+  double sample_sweep;  // [m] bound on any footprint point's travel between two samples
 };
+
+// Number of further poses, each `sweep` [m] of footprint travel beyond the last, that a pose
+// with distance-field clearance `clearance` [m] proves free (0 when it proves nothing).
+inline std::size_t poses_within(double clearance, double sweep) {
+  return clearance > 0.0 ? static_cast<std::size_t>(0.999 * clearance / sweep) : 0;
+}
 
 // A primitive of the enclosure check with its trigonometry done once: the end pose in the
 // start's frame when driven forward, and the heading rotation per checked pose.
@@ -201,6 +208,7 @@ struct HybridAStar::Impl {
       pr.end_dx = e.x;
       pr.end_dy = e.y;
       pr.end_dyaw = pr.kappa * p.step;
+      pr.sample_sweep = p.step / n * (1.0 + std::abs(pr.kappa) * checker->corner_radius());
       prims.push_back(std::move(pr));
     }
     sparse_stride = static_cast<std::size_t>(std::max(1.0, std::floor(0.4 / check_step)));
@@ -259,18 +267,24 @@ struct HybridAStar::Impl {
 
   // Checks a primitive from pose (x0, y0, yaw0); true when every `stride`-th sample and the end
   // pose are free (the start pose itself is not checked). A stride > 1 can only accept more,
-  // which keeps a reachability set built with it a superset of the exact one.
+  // which keeps a reachability set built with it a superset of the exact one. Samples that the
+  // clearance of an earlier one proves free are not checked (the same verdict).
   bool primitive_free(double x0, double y0, double yaw0, const Primitive& pr,
                       std::size_t stride = 1) const {
     const double c = std::cos(yaw0), s = std::sin(yaw0);
     const std::size_t n = pr.samples.size();
+    std::size_t free_until = 0;  // samples below this index are proven free
     for (std::size_t k = stride - 1; k < n + stride - 1; k += stride) {
-      const auto& smp = pr.samples[std::min(k, n - 1)];
+      const std::size_t i = std::min(k, n - 1);
+      if (i < free_until) continue;
+      const auto& smp = pr.samples[i];
       const double x = x0 + c * smp.dx - s * smp.dy;
       const double y = y0 + s * smp.dx + c * smp.dy;
       const double yc = c * smp.cos_dyaw - s * smp.sin_dyaw;
       const double ys = s * smp.cos_dyaw + c * smp.sin_dyaw;
-      if (!checker->pose_free_cs(x, y, yc, ys)) return false;
+      double clearance;
+      if (!checker->pose_free_clearance(x, y, yc, ys, &clearance)) return false;
+      free_until = i + 1 + poses_within(clearance, pr.sample_sweep);
     }
     return true;
   }
@@ -300,11 +314,14 @@ struct HybridAStar::Impl {
     const double ds = length / n;
     return arc_free(chk, p, c0, s0, kappa, length, n, std::cos(kappa * ds), std::sin(kappa * ds));
   }
-  // Same with the heading rotation per pose (cos and sin of kappa * length / n) given.
+  // Same with the heading rotation per pose (cos and sin of kappa * length / n) given. Poses that
+  // the clearance of an earlier one proves free are not checked (the same verdict).
   static bool arc_free(const CollisionChecker& chk, const Pose2D& p, double c0, double s0,
                        double kappa, double length, int n, double cd, double sd) {
     const double ds = length / n;
     const bool straight = std::abs(kappa * length) < 1e-9;
+    const double sweep = std::abs(ds) * (1.0 + std::abs(kappa) * chk.corner_radius());
+    std::size_t free_until = 0;  // poses up to this index are proven free
     double c = c0, s = s0;
     for (int k = 1; k <= n; ++k) {
       double x, y;
@@ -318,7 +335,10 @@ struct HybridAStar::Impl {
         x = p.x + (s - s0) / kappa;
         y = p.y - (c - c0) / kappa;
       }
-      if (!chk.pose_free_cs(x, y, c, s)) return false;
+      if (static_cast<std::size_t>(k) <= free_until) continue;
+      double clearance;
+      if (!chk.pose_free_clearance(x, y, c, s, &clearance)) return false;
+      free_until = static_cast<std::size_t>(k) + poses_within(clearance, sweep);
     }
     return true;
   }

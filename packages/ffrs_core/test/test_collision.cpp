@@ -141,6 +141,11 @@ TEST(CollisionChecker, ClearanceBoundIsConservative) {
   for (int k = 0; k < 4000; ++k) {
     const Pose2D q{ux(rng), uy(rng), uyaw(rng)};
     const double b = cc.clearance_bound(q.x, q.y, std::cos(q.yaw), std::sin(q.yaw));
+    // The checker's own pose test reports the same bound when its distance-field stage decides.
+    double reported = -1.0;
+    const bool free = cc.pose_free_clearance(q.x, q.y, std::cos(q.yaw), std::sin(q.yaw), &reported);
+    ASSERT_EQ(free, cc.pose_free(q));
+    ASSERT_NEAR(reported, std::max(b, 0.0), 1e-9);
     if (b <= 0.0) continue;
     ++positive;
     ASSERT_TRUE(cc.pose_free(q)) << q.x << " " << q.y << " " << q.yaw;

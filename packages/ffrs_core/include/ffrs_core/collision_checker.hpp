@@ -58,6 +58,12 @@ class CollisionChecker {
   bool pose_free(double x, double y, double yaw) const;
   /// Same with the heading given as its cosine and sine (saves the trigonometry in hot loops).
   bool pose_free_cs(double x, double y, double cos_yaw, double sin_yaw) const;
+  /// Same; when the distance field alone proves the pose free, `clearance` receives a lower
+  /// bound [m] > 0 on the footprint's distance to every blocked cell and the map's edge (as
+  /// clearance_bound()), otherwise 0. Lets a caller skip the poses of a motion that moves every
+  /// footprint point less than that.
+  bool pose_free_clearance(double x, double y, double cos_yaw, double sin_yaw,
+                           double* clearance) const;
 
   /// Lower bound [m] on the distance from the inflated footprint at the pose (heading given as
   /// cosine and sine) to every blocked cell and to the map's edge, from the distance field and
@@ -66,7 +72,7 @@ class CollisionChecker {
   double clearance_bound(double x, double y, double cos_yaw, double sin_yaw) const;
   /// Largest distance [m] from the rear-axle point (the pose) to a point of the inflated
   /// footprint.
-  double corner_radius() const;
+  double corner_radius() const { return corner_r_; }
 
   /// Poses every `step` [m] (and both ends) along the straight segment a->b, each with the
   /// segment's heading; true when all are free. This is the bench README's collision metric.
@@ -89,6 +95,7 @@ class CollisionChecker {
   double half_wid_;    // [m] inflated half width
   double center_off_;  // [m] rectangle centre ahead of the rear axle
   double circ_r_;      // [m] circumscribed radius of the inflated rectangle
+  double corner_r_;    // [m] farthest point of the inflated rectangle from the rear axle
 };
 
 }  // namespace ffrs

@@ -8,14 +8,27 @@ namespace {
 constexpr double kSqrt2 = 1.41421356237309505;
 }
 
-ObstacleHeuristic::ObstacleHeuristic(std::shared_ptr<const MapContext> map, double clearance)
+ObstacleHeuristic::ObstacleHeuristic(std::shared_ptr<const MapContext> map, double clearance,
+                                     double cell)
     : map_(std::move(map)) {
   const GridMap& g = map_->grid;
-  w_ = g.width();
-  h_ = g.height();
-  res_ = g.resolution();
-  const std::size_t n = static_cast<std::size_t>(w_) * h_;
   trav_ = map_->traversability(clearance);
+  if (std::isfinite(cell) && cell > g.resolution())
+    f_ = std::clamp(static_cast<int>(std::floor(cell / g.resolution() + 1e-9)), 1, 64);
+  w_ = (g.width() + f_ - 1) / f_;
+  h_ = (g.height() + f_ - 1) / f_;
+  res_ = f_ * g.resolution();
+  const std::size_t n = static_cast<std::size_t>(w_) * h_;
+  if (f_ == 1) {
+    pass_ = trav_->pass.data();  // shared with the map context, which trav_ keeps alive
+  } else {
+    own_pass_.assign(n, 0);
+    for (int j = 0; j < g.height(); ++j)
+      for (int i = 0; i < g.width(); ++i)
+        if (trav_->pass[g.index(i, j)])
+          own_pass_[static_cast<std::size_t>(j / f_) * w_ + i / f_] = 1;
+    pass_ = own_pass_.data();
+  }
   g_.resize(n);
   stamp_.assign(n, 0);
   closed_.assign(n, 0);
@@ -29,13 +42,12 @@ void ObstacleHeuristic::reset(Point2 goal, Point2 start) {
   }
   open_.clear();
   settled_ = 0;
-  const GridMap& g = map_->grid;
-  start_i_ = std::clamp(g.cell_x(start.x), 0, w_ - 1);
-  start_j_ = std::clamp(g.cell_y(start.y), 0, h_ - 1);
-  const int gi = g.cell_x(goal.x), gj = g.cell_y(goal.y);
-  goal_valid_ = g.in_bounds(gi, gj);
+  start_i_ = std::clamp(cell_x(start.x), 0, w_ - 1);
+  start_j_ = std::clamp(cell_y(start.y), 0, h_ - 1);
+  const int gi = cell_x(goal.x), gj = cell_y(goal.y);
+  goal_valid_ = gi >= 0 && gj >= 0 && gi < w_ && gj < h_;
   if (!goal_valid_) return;
-  const int idx = static_cast<int>(g.index(gi, gj));
+  const int idx = gj * w_ + gi;
   stamp_[idx] = gen_;
   closed_[idx] = 0;
   g_[idx] = 0.0f;
@@ -81,15 +93,27 @@ double ObstacleHeuristic::settle(int target) {
   return kUnreachable;
 }
 
+int ObstacleHeuristic::cell_x(double x) const {
+  const int i = map_->grid.cell_x(x);
+  return i >= 0 ? i / f_ : -1;
+}
+
+int ObstacleHeuristic::cell_y(double y) const {
+  const int j = map_->grid.cell_y(y);
+  return j >= 0 ? j / f_ : -1;
+}
+
 std::int32_t ObstacleHeuristic::component_near(double x, double y) const {
   const GridMap& g = map_->grid;
   const int i = g.cell_x(x), j = g.cell_y(y);
   if (!g.in_bounds(i, j)) return -1;
-  if (traversable(j * w_ + i)) return trav_->component[j * w_ + i];
+  const auto& pass = trav_->pass;
+  const auto& comp = trav_->component;
+  if (pass[g.index(i, j)]) return comp[g.index(i, j)];
   for (int dj = -2; dj <= 2; ++dj)
     for (int di = -2; di <= 2; ++di)
-      if (g.in_bounds(i + di, j + dj) && traversable((j + dj) * w_ + i + di))
-        return trav_->component[(j + dj) * w_ + i + di];
+      if (g.in_bounds(i + di, j + dj) && pass[g.index(i + di, j + dj)])
+        return comp[g.index(i + di, j + dj)];
   return -1;
 }
 
@@ -101,9 +125,9 @@ bool ObstacleHeuristic::connected(double ax, double ay, double bx, double by) co
 
 double ObstacleHeuristic::cost(double x, double y) {
   if (!goal_valid_) return kUnreachable;
-  const GridMap& g = map_->grid;
-  const int i = g.cell_x(x), j = g.cell_y(y);
-  if (!g.in_bounds(i, j)) return kUnreachable;
+  const int i = cell_x(x), j = cell_y(y);
+  auto inside = [this](int ci, int cj) { return ci >= 0 && cj >= 0 && ci < w_ && cj < h_; };
+  if (!inside(i, j)) return kUnreachable;
   const int idx = j * w_ + i;
   auto value = [this](int id) -> double {
     if (stamp_[id] == gen_ && closed_[id]) return g_[id];
@@ -115,7 +139,7 @@ double ObstacleHeuristic::cost(double x, double y) {
   for (int dj = -2; dj <= 2; ++dj) {
     for (int di = -2; di <= 2; ++di) {
       const int ni = i + di, nj = j + dj;
-      if (!g.in_bounds(ni, nj)) continue;
+      if (!inside(ni, nj)) continue;
       const int nidx = nj * w_ + ni;
       if (!traversable(nidx)) continue;
       best = std::min(best, value(nidx) + res_ * std::hypot(di, dj));

@@ -80,6 +80,8 @@ bool validate(const PlannerParams& p, std::string* error) {
     return fail("search.enclosure_recheck_budget must be in [1, 1e7]");
   if (s.shortcut_checks < 0 || s.shortcut_checks > 100000)
     return fail("search.shortcut_checks must be in [0, 100000]");
+  if (!(s.heuristic_cell >= 0 && s.heuristic_cell <= 10))
+    return fail("search.heuristic_cell must be in [0, 10] m");
   if (s.shortcut_passes < 1 || s.shortcut_passes > 10)
     return fail("search.shortcut_passes must be in [1, 10]");
   if (!(s.shortcut_gentle_factor >= 0 && s.shortcut_gentle_factor <= 10))
@@ -161,7 +163,8 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
   const double clearance = std::max(0.0, 0.5 * f.width - 0.21 * map_->grid.resolution());
   // One 2-D heuristic for all searches (they never run at once): its per-cell buffers are the
   // planner's largest allocation.
-  auto heuristic = std::make_shared<ObstacleHeuristic>(map_, clearance);
+  auto heuristic =
+      std::make_shared<ObstacleHeuristic>(map_, clearance, params_.search.heuristic_cell);
   // The backward reachability's pruning is approximate (one representative pose per bin): the
   // last search of a request runs without it, so it is off here when no retry follows.
   SearchParams normal = params_.search;

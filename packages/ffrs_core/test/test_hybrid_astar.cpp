@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 
 #include "ffrs_core/hybrid_astar.hpp"
 #include "test_util.hpp"
@@ -26,6 +27,49 @@ Pose2D end_of(const Pose2D& s, const std::vector<ArcSegment>& segs) {
   Pose2D q = s;
   for (const auto& g : segs) q = propagate(q, g.kappa, g.length);
   return q;
+}
+
+// The 2-D heuristic on blocks of map cells (fine maps): distances close to the map cells' own,
+// and "unreachable" only where the map cells say so too.
+TEST(ObstacleHeuristic, BlocksOnFineMapsKeepDistancesAndUnreachability) {
+  // 60 m x 40 m at 0.25 m; a 1 m wall at x = 30 m from y = 0 to 30 m, open above.
+  auto open_ctx = test::make_context(test::make_grid(240, 160, 0.25, {{120, 123, 0, 119}}));
+  ObstacleHeuristic cells(open_ctx, 0.8), blocks(open_ctx, 0.8, 1.0);
+  EXPECT_DOUBLE_EQ(cells.cell_size(), 0.25);
+  EXPECT_DOUBLE_EQ(blocks.cell_size(), 1.0);
+  const Point2 goal{50, 5}, start{10, 5};
+  cells.reset(goal, start);
+  blocks.reset(goal, start);
+  // Around the wall's end: about 66 m, not the 40 m of the straight line.
+  const double hc = cells.cost(start.x, start.y), hb = blocks.cost(start.x, start.y);
+  EXPECT_GT(hc, 60.0);
+  EXPECT_NEAR(hb, hc, 3.0);
+  for (const Point2 q : {Point2{20, 20}, Point2{29, 35}, Point2{40, 25}, Point2{55, 38}}) {
+    const double a = cells.cost(q.x, q.y), b = blocks.cost(q.x, q.y);
+    ASSERT_TRUE(std::isfinite(a) && std::isfinite(b)) << q.x << " " << q.y;
+    EXPECT_NEAR(b, a, 3.0) << q.x << " " << q.y;
+  }
+  EXPECT_LT(blocks.settled() * 8, cells.settled());  // far fewer cells settled
+  // The wall closed but for a 0.5 m slot, too narrow for the clearance: unreachable both ways.
+  auto slot_ctx =
+      test::make_context(test::make_grid(240, 160, 0.25, {{121, 124, 0, 79}, {121, 124, 82, 159}}));
+  ObstacleHeuristic slot_cells(slot_ctx, 0.8), slot_blocks(slot_ctx, 0.8, 1.0);
+  slot_cells.reset(goal, start);
+  slot_blocks.reset(goal, start);
+  EXPECT_FALSE(std::isfinite(slot_cells.cost(start.x, start.y)));
+  EXPECT_FALSE(std::isfinite(slot_blocks.cost(start.x, start.y)));
+  // Same side as the goal: finite.
+  EXPECT_TRUE(std::isfinite(slot_blocks.cost(45.0, 30.0)));
+  // The only way through is a 2 m tunnel whose two traversable rows (79 and 80) lie in two
+  // different blocks: blocks with any traversable cell still connect it.
+  auto tunnel_ctx =
+      test::make_context(test::make_grid(240, 160, 0.25, {{100, 140, 0, 75}, {100, 140, 84, 159}}));
+  ObstacleHeuristic tunnel_cells(tunnel_ctx, 0.8), tunnel_blocks(tunnel_ctx, 0.8, 1.0);
+  tunnel_cells.reset(goal, start);
+  tunnel_blocks.reset(goal, start);
+  const double tc = tunnel_cells.cost(start.x, start.y);
+  ASSERT_TRUE(std::isfinite(tc));
+  EXPECT_NEAR(tunnel_blocks.cost(start.x, start.y), tc, 3.0);
 }
 
 TEST(HybridAStar, ReachesExactGoalWithBoundedCurvatureForwardOnly) {

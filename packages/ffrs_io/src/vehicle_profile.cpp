@@ -31,6 +31,7 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"shortcut", boolean(&s.shortcut)},
              {"shortcut_checks", number(&s.shortcut_checks)},
              {"shortcut_passes", number(&s.shortcut_passes)},
+             {"heuristic_cell", number(&s.heuristic_cell)},
              {"shortcut_gentle_factor", number(&s.shortcut_gentle_factor)},
              {"backward_after", number(&s.backward_after)},
              {"backward_budget", number(&s.backward_budget)}};

@@ -40,8 +40,12 @@ struct SearchParams {
   double escalate_factor = 1.5;
   double max_heuristic_weight = 4.0;
   double analytic_every = 20.0;  ///< [m] a Dubins shot every ceil(h / analytic_every) pops
-  int max_expansions = 500000;   ///< expansion budget
-  double time_budget = 1.5;      ///< [s] wall-clock budget of one search
+  /// [m] cell of the obstacle-aware 2-D heuristic: on finer maps it runs on blocks of
+  /// floor(heuristic_cell / resolution) map cells per edge (see obstacle_heuristic.hpp); at most
+  /// the map resolution keeps the map's own cells.
+  double heuristic_cell = 1.0;
+  int max_expansions = 500000;  ///< expansion budget
+  double time_budget = 1.5;     ///< [s] wall-clock budget of one search
   /// Expansions after which the planner checks whether the goal is enclosed (0 = never).
   int enclosure_check_after = 2000;
   int enclosure_budget = 5000;  ///< bins the backward enclosure check may visit

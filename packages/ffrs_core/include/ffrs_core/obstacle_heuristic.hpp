@@ -8,6 +8,11 @@
  * not settled yet resumes the search until it is. Work is proportional to the region the hybrid
  * search touches, not to the map's area. Storage is allocated once per map and invalidated per
  * goal with a generation stamp, never cleared.
+ *
+ * On maps finer than the requested heuristic cell, the search runs on blocks of f x f map cells
+ * (f = floor(cell / resolution)); a block is traversable when any of its map cells is. Every
+ * 8-connected path of map cells then maps to one of blocks, so "unreachable" on blocks still
+ * holds on the map, and the work drops by about f^2.
  */
 #pragma once
 
@@ -26,7 +31,8 @@ class ObstacleHeuristic {
   static constexpr double kUnreachable = std::numeric_limits<double>::infinity();
 
   /// @param clearance  minimum distance-field value [m] of a traversable cell
-  ObstacleHeuristic(std::shared_ptr<const MapContext> map, double clearance);
+  /// @param cell       heuristic cell [m]; at most the map resolution keeps the map's cells
+  ObstacleHeuristic(std::shared_ptr<const MapContext> map, double clearance, double cell = 0.0);
 
   /// Starts a new goal. Cheap: O(1) plus the search it will do on demand.
   void reset(Point2 goal, Point2 start);
@@ -34,6 +40,7 @@ class ObstacleHeuristic {
   /// Grid distance [m] from the cell containing (x, y) to the goal cell; kUnreachable when the
   /// goal cannot be reached on the grid. Cells below the clearance take the best traversable
   /// neighbour within two cells plus the step to it.
+  /// (Cells here are the heuristic's: blocks of f x f map cells, see above.)
   double cost(double x, double y);
 
   /// Number of cells settled since reset() (work measure).
@@ -43,16 +50,25 @@ class ObstacleHeuristic {
   /// exists and cost() would flood the goal's component to find that out). O(1).
   bool connected(double ax, double ay, double bx, double by) const;
 
+  /// Edge [m] of the heuristic's cells (a multiple of the map resolution).
+  double cell_size() const { return res_; }
+
  private:
   double settle(int idx);  // resumes the search until idx is closed
-  bool traversable(int idx) const { return trav_->pass[idx] != 0; }
-  // Component of the cell containing (x, y), or of a traversable cell within two cells; -1.
+  bool traversable(int idx) const { return pass_[idx] != 0; }
+  int cell_x(double x) const;  // heuristic cell column of x [m] (may be out of range)
+  int cell_y(double y) const;
+  // Component of the map cell containing (x, y), or of a traversable map cell within two map
+  // cells; -1.
   std::int32_t component_near(double x, double y) const;
 
   std::shared_ptr<const MapContext> map_;
-  std::shared_ptr<const Traversability> trav_;
-  int w_ = 0, h_ = 0;
-  double res_ = 1.0;
+  std::shared_ptr<const Traversability> trav_;  // on map cells (components for connected())
+  int f_ = 1;                                   // map cells per heuristic cell edge
+  int w_ = 0, h_ = 0;                           // heuristic cells
+  double res_ = 1.0;                            // [m] heuristic cell edge
+  std::vector<std::uint8_t> own_pass_;          // block traversability when f_ > 1
+  const std::uint8_t* pass_ = nullptr;          // traversable heuristic cells
   std::vector<float> g_;
   std::vector<std::uint32_t> stamp_;  // == gen_: this goal touched the cell (g_, closed_ valid)
   std::vector<std::uint8_t> closed_;

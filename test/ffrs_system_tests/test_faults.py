@@ -34,19 +34,24 @@ LENGTH, WIDTH, REAR = 3.0, 2.0, 0.5
 # plant, arriving southwards (296 m).
 SLOW_START, SLOW_GOAL = (20.0, 10.0, 90.0), (262.0, 118.0, -90.0)
 # Search settings that make the planner slow (plain A*: weight 1, no escalation, no early Dubins
-# shots, fine bins). HOPELESS: 0.5 m primitives, the search does not finish within its 50 s
-# budget (measured: 30 s budget exhausted after 121,088 expansions). SLOW: solvable, about 1 s
-# (0.9-1.2 s measured on the idle 2-core machine, 8 s when it was heavily loaded).
+# shots, fine bins). HOPELESS: 0.5 m primitives and steep steering penalties, about 10 s (10.1 s,
+# 1.7 M expansions, measured in session 7; without the penalties 4.1 s), far beyond the 1 s of CPU
+# after which the test kills the planner. SLOW: solvable, about 1 s:
+# steep steering penalties that the heuristic does not see make plain A* expand about 86,000
+# states (0.75-0.98 s measured on the idle 2-core machine in session 7; without the penalties the
+# faster search of session 7 needed only 0.26-0.29 s, too short for the map update to land).
 HOPELESS_SEARCH = """robot: {id: shooter}
 planner:
   search: {heuristic_weight: 1.0, max_heuristic_weight: 1.0, escalate_every: 100000000,
            xy_resolution: 0.5, heading_bins: 72, step: 0.5, analytic_every: 100000,
+           switch_penalty: 6.0, curve_penalty: 0.3,
            max_expansions: 100000000, time_budget: 60}
 """
 SLOW_SEARCH = """robot: {id: shooter}
 planner:
   search: {heuristic_weight: 1.0, max_heuristic_weight: 1.0, escalate_every: 100000000,
            xy_resolution: 0.25, heading_bins: 144, step: 1.0, curvature_steps: 6,
+           switch_penalty: 6.0, curve_penalty: 0.3,
            analytic_every: 100000, max_expansions: 100000000, time_budget: 60}
 """
 # The map update: a 15 m x 40 m block across the slow query's diagonal through the open plant

@@ -87,6 +87,20 @@ TEST(VehicleProfile, ShortcutKeysAreReadAndRangeChecked) {
   EXPECT_DOUBLE_EQ(v.params.search.shortcut_gentle_factor, 0.0);
 }
 
+TEST(VehicleProfile, HeuristicCellIsReadAndRangeChecked) {
+  VehicleProfile v;
+  std::string err;
+  EXPECT_DOUBLE_EQ(v.params.search.heuristic_cell, 1.0);
+  ASSERT_TRUE(parse_vehicle_profile("planner: {search: {heuristic_cell: 0.5}}\n", &v, &err)) << err;
+  EXPECT_DOUBLE_EQ(v.params.search.heuristic_cell, 0.5);
+  for (const char* bad :
+       {"planner: {search: {heuristic_cell: -1}}\n", "planner: {search: {heuristic_cell: 11}}\n"}) {
+    EXPECT_FALSE(parse_vehicle_profile(bad, &v, &err)) << bad;
+    EXPECT_NE(err.find("planner.search.heuristic_cell"), std::string::npos) << err;
+  }
+  EXPECT_DOUBLE_EQ(v.params.search.heuristic_cell, 0.5);
+}
+
 TEST(VehicleProfile, ErrorsNameTheKeyAndLeaveTheProfileUnchanged) {
   VehicleProfile v;
   v.name = "before";

@@ -72,44 +72,42 @@ bool CollisionChecker::pose_free_cs(double x, double y, double c, double s) cons
   return pose_free_clearance(x, y, c, s, nullptr);
 }
 
+CollisionChecker::CentreRoom CollisionChecker::centre_room(double x, double y, double c,
+                                                           double s) const {
+  const GridMap& g = map_->grid;
+  CentreRoom r;
+  r.cx = x + center_off_ * c;
+  r.cy = y + center_off_ * s;
+  const int ci = g.cell_x(r.cx);
+  const int cj = g.cell_y(r.cy);
+  r.inside = g.in_bounds(ci, cj) && !g.blocked(ci, cj);
+  if (!r.inside) return r;
+  // Lower bound of the distance from the centre to any blocked cell square: distance field at
+  // the cell centre, minus the offset of the point from that centre (applied by the callers),
+  // minus the half diagonal of a blocked square. The virtual border ring makes this cover
+  // leaving the map too.
+  const Point2 cc = g.cell_center(ci, cj);
+  r.room = map_->distance.distance(ci, cj) - 0.70710678118654752 * g.resolution() - circ_r_;
+  const double ox = r.cx - cc.x, oy = r.cy - cc.y;
+  r.off2 = ox * ox + oy * oy;
+  return r;
+}
+
 bool CollisionChecker::pose_free_clearance(double x, double y, double c, double s,
                                            double* clearance) const {
   if (clearance) *clearance = 0.0;
-  const GridMap& g = map_->grid;
-  const double cx = x + center_off_ * c;
-  const double cy = y + center_off_ * s;
-  const double res = g.resolution();
-  const int ci = g.cell_x(cx);
-  const int cj = g.cell_y(cy);
-  if (!g.in_bounds(ci, cj) || g.blocked(ci, cj)) return false;
-  // Lower bound of the distance from (cx, cy) to any blocked cell square: distance field at the
-  // cell centre, minus the offset of the point from that centre, minus the half diagonal of a
-  // blocked square. The virtual border ring makes this cover leaving the map too.
-  const Point2 cc = g.cell_center(ci, cj);
-  const double room = map_->distance.distance(ci, cj) - 0.70710678118654752 * res - circ_r_;
-  if (room > 0.0) {
-    const double ox = cx - cc.x, oy = cy - cc.y;
-    const double off2 = ox * ox + oy * oy;
-    if (off2 < room * room) {
-      if (clearance) *clearance = room - std::sqrt(off2);
-      return true;
-    }
+  const CentreRoom r = centre_room(x, y, c, s);
+  if (!r.inside) return false;
+  if (r.room > 0.0 && r.off2 < r.room * r.room) {
+    if (clearance) *clearance = r.room - std::sqrt(r.off2);
+    return true;
   }
-  return exact_free(cx, cy, c, s);
+  return exact_free(r.cx, r.cy, c, s);
 }
 
 double CollisionChecker::clearance_bound(double x, double y, double c, double s) const {
-  const GridMap& g = map_->grid;
-  const double cx = x + center_off_ * c;
-  const double cy = y + center_off_ * s;
-  const int ci = g.cell_x(cx);
-  const int cj = g.cell_y(cy);
-  if (!g.in_bounds(ci, cj) || g.blocked(ci, cj)) return 0.0;
-  // As in pose_free_cs: distance field at the cell centre, minus the point's offset from it,
-  // minus the half diagonal of a blocked square, minus the circumscribed radius.
-  const Point2 cc = g.cell_center(ci, cj);
-  return map_->distance.distance(ci, cj) - 0.70710678118654752 * g.resolution() -
-         std::hypot(cx - cc.x, cy - cc.y) - circ_r_;
+  const CentreRoom r = centre_room(x, y, c, s);
+  return r.inside ? r.room - std::sqrt(r.off2) : 0.0;
 }
 
 bool CollisionChecker::exact_free(double cx, double cy, double c, double s) const {

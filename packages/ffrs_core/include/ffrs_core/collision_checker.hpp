@@ -87,6 +87,14 @@ class CollisionChecker {
 
  private:
   bool exact_free(double cx, double cy, double c, double s) const;
+  /// The footprint rectangle's centre for a pose, whether its cell is free and inside, the
+  /// distance-field room [m] of the circumscribed circle there (before the centre's offset from
+  /// its cell centre) and that offset squared [m^2].
+  struct CentreRoom {
+    double cx = 0.0, cy = 0.0, room = 0.0, off2 = 0.0;
+    bool inside = false;
+  };
+  CentreRoom centre_room(double x, double y, double c, double s) const;
 
   std::shared_ptr<const MapContext> map_;
   Footprint footprint_;

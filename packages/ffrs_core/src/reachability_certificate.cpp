@@ -235,19 +235,25 @@ void ReachabilityCertifier::step_neighbours(const CertificateCell& c, int dir,
 
 void ReachabilityCertifier::expand(const CertificateCell& c, const std::vector<OffsetBox>& boxes,
                                    std::vector<CertificateCell>* out) const {
-  const double hu = p_.cell, hv = p_.cell_across;
   // Cell centre relative to the map origin, in the cell's own (heading) frame.
-  const double cu = (c.iu + 0.5) * hu, cv = (c.iv + 0.5) * hv;
+  expand_box(c.k, (c.iu + 0.5) * p_.cell, (c.iv + 0.5) * p_.cell_across, 0.5 * p_.cell,
+             0.5 * p_.cell_across, boxes, out);
+}
+
+void ReachabilityCertifier::expand_box(int k, double cu, double cv, double hu2, double hv2,
+                                       const std::vector<OffsetBox>& boxes,
+                                       std::vector<CertificateCell>* out) const {
+  const double hu = p_.cell, hv = p_.cell_across;
   for (const OffsetBox& b : boxes) {
-    // In the source cell's frame the neighbour's centre lies in S = cell centre + g-box, grown
-    // by the source cell (half hu along, half hv across) and by the pose's heading spread
-    // (half a heading cell times |g|).
+    // In the source frame the neighbour's centre lies in S = source centre + g-box, grown by
+    // the source box (hu2 along, hv2 across) and by the pose's heading spread (half a heading
+    // cell times |g|).
     const double rho = 0.5 * dtheta_ * b.g_max + 1e-9;
-    const double s_ulo = cu + b.gx_lo - 0.5 * hu - rho, s_uhi = cu + b.gx_hi + 0.5 * hu + rho;
-    const double s_vlo = cv + b.gy_lo - 0.5 * hv - rho, s_vhi = cv + b.gy_hi + 0.5 * hv + rho;
+    const double s_ulo = cu + b.gx_lo - hu2 - rho, s_uhi = cu + b.gx_hi + hu2 + rho;
+    const double s_vlo = cv + b.gy_lo - hv2 - rho, s_vhi = cv + b.gy_hi + hv2 + rho;
     // The neighbour's cells live in the frame of its own heading: rotated by -delta from the
     // source frame, delta = d * dtheta.
-    const int kn = (((c.k + b.d) % p_.heading_bins) + p_.heading_bins) % p_.heading_bins;
+    const int kn = (((k + b.d) % p_.heading_bins) + p_.heading_bins) % p_.heading_bins;
     const double delta = b.d * dtheta_;
     const double dc = std::cos(delta), ds = std::sin(delta);
     // S's corners in the neighbour frame: (u', v') = Rot(-delta) (u, v).
@@ -294,6 +300,70 @@ std::vector<CertificateCell> ReachabilityCertifier::one_step_cells(const Certifi
   return out;
 }
 
+std::vector<ReachabilityCertifier::EndBox> ReachabilityCertifier::end_boxes(
+    const Pose2D& pose, const EndTolerance& tol) const {
+  // A pose within tol whose heading lies in heading cell k (within dtheta / 2 of theta_k) has
+  // its footprint centre within r + |a| dtheta / 2 of pose + a (cos theta_k, sin theta_k).
+  const Point2 o = map_->grid.origin();
+  const double a = robot_.footprint.center_offset();
+  const double h = std::clamp(tol.heading, 0.0, kPi), yaw = mod2pi(pose.yaw);
+  int k_lo = static_cast<int>(std::floor((yaw - h) / dtheta_ + 0.5));
+  int k_hi = static_cast<int>(std::floor((yaw + h) / dtheta_ + 0.5));
+  if (k_hi - k_lo + 1 > p_.heading_bins) k_hi = k_lo + p_.heading_bins - 1;
+  const double half = std::max(tol.position, 0.0) + 0.5 * std::abs(a) * dtheta_ + 1e-9;
+  std::vector<EndBox> out;
+  for (int k = k_lo; k <= k_hi; ++k) {
+    const int kk = ((k % p_.heading_bins) + p_.heading_bins) % p_.heading_bins;
+    const double th = kk * dtheta_, cs = std::cos(th), sn = std::sin(th);
+    const double cx = pose.x + a * cs - o.x, cy = pose.y + a * sn - o.y;
+    out.push_back({kk, cs * cx + sn * cy, -sn * cx + cs * cy, half});
+  }
+  return out;
+}
+
+std::vector<CertificateCell> ReachabilityCertifier::end_cells(const Pose2D& pose,
+                                                              const EndTolerance& tol) const {
+  const CertificateCell own = cell_of(pose);
+  if (exact_end(tol)) return {own};
+  const double hu = p_.cell, hv = p_.cell_across;
+  std::vector<CertificateCell> out{own};
+  for (const EndBox& b : end_boxes(pose, tol)) {
+    // Cells whose rectangle meets the disk of radius b.half around (b.cu, b.cv).
+    const int i0 = static_cast<int>(std::floor((b.cu - b.half) / hu));
+    const int i1 = static_cast<int>(std::floor((b.cu + b.half) / hu));
+    const int j0 = static_cast<int>(std::floor((b.cv - b.half) / hv));
+    const int j1 = static_cast<int>(std::floor((b.cv + b.half) / hv));
+    for (int j = j0; j <= j1; ++j) {
+      const double dv = std::max({0.0, j * hv - b.cv, b.cv - (j + 1) * hv});
+      for (int i = i0; i <= i1; ++i) {
+        const double du = std::max({0.0, i * hu - b.cu, b.cu - (i + 1) * hu});
+        const CertificateCell c{i, j, b.k};
+        if (du * du + dv * dv <= b.half * b.half && !(c == own)) out.push_back(c);
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<CertificateCell> ReachabilityCertifier::end_fan(const Pose2D& pose,
+                                                            const EndTolerance& tol,
+                                                            int dir) const {
+  if (exact_end(tol)) return one_step_cells(cell_of(pose), dir);
+  // The fan of the tolerance region: each heading cell's disk, as a square source box.
+  std::vector<CertificateCell> cand = end_cells(pose, tol), out;
+  const std::vector<OffsetBox> boxes = make_boxes(dir, 0.0, p_.step, false);
+  for (const EndBox& b : end_boxes(pose, tol))
+    expand_box(b.k, b.cu, b.cv, b.half, b.half, boxes, &cand);
+  CellTable seen;
+  for (const CertificateCell& c : cand) {
+    const std::uint64_t k = key(c);
+    if (seen.get(k) != CellTable::kAbsent) continue;
+    seen.put(k, kVisited);
+    if (possibly_free(c)) out.push_back(c);
+  }
+  return out;
+}
+
 ReachabilityCertifier::CellTable ReachabilityCertifier::table_of(
     const std::vector<CertificateCell>& cells) const {
   CellTable t;
@@ -320,28 +390,42 @@ bool ReachabilityCertifier::grow(Flood* f, const CertificateCell& c, int dir, co
   return false;
 }
 
-CertificateResult ReachabilityCertifier::certify(const Pose2D& start, const Pose2D& goal) {
+CertificateResult ReachabilityCertifier::certify(const Pose2D& start, const Pose2D& goal,
+                                                 const EndTolerance& tol) {
   CertificateResult res;
-  if (!is_finite(start) || !is_finite(goal) || step_fwd_.empty()) {
+  if (!is_finite(start) || !is_finite(goal) || step_fwd_.empty() || !std::isfinite(tol.position) ||
+      !std::isfinite(tol.heading) || tol.position < 0.0 || tol.heading < 0.0) {
     res.verdict = CertificateVerdict::kInvalid;
-    res.reason = "non-finite pose, or kappa_max * step outside (0, pi/2]";
+    res.reason = "non-finite pose or tolerance, or kappa_max * step outside (0, pi/2]";
     return res;
   }
-  const CertificateCell cs = cell_of(start), cg = cell_of(goal);
   const auto deadline = deadline_from_now();
-  if (!possibly_free(cs) || !possibly_free(cg)) {
-    res.verdict = CertificateVerdict::kUnreachable;
-    res.reason =
-        !possibly_free(cs) ? "the start pose is in collision" : "the goal pose is in collision";
-    return res;
+  // The cells a path's first sample (its start pose) and, sampled back from the goal, its
+  // first sample (the goal pose) can lie in.
+  std::vector<CertificateCell> seeds[2];   // 0: the goal's side, 1: the start's
+  for (int side = 1; side >= 0; --side) {  // the start first
+    for (const CertificateCell& c : end_cells(side == 0 ? goal : start, tol))
+      if (possibly_free(c)) seeds[side].push_back(c);
+    if (seeds[side].empty()) {
+      const char* which = side == 0 ? "goal" : "start";
+      res.verdict = CertificateVerdict::kUnreachable;
+      res.reason = exact_end(tol) ? std::string("the ") + which + " pose is in collision"
+                                  : std::string("every ") + which +
+                                        " pose within the tolerance is in collision";
+      return res;
+    }
   }
   // A path of length L = m step + r, r in [0, step). Sampled every step from the start, its
   // last sample lies in a cell of `near_goal` (it reaches the goal within one step); sampled
   // every step back from the goal, its first sample lies in a cell of `near_start`. Each flood
   // grows from its own end with exact-length steps and meets the other end's set.
-  const CellTable near_goal = table_of(one_step_cells(cg, -1));
-  const CellTable near_start = table_of(one_step_cells(cs, +1));
-  if (near_goal.get(key(cs)) == kVisited || near_start.get(key(cg)) == kVisited) {
+  const CellTable near_goal = table_of(end_fan(goal, tol, -1));
+  const CellTable near_start = table_of(end_fan(start, tol, +1));
+  const auto meets = [this](const std::vector<CertificateCell>& cells, const CellTable& t) {
+    return std::any_of(cells.begin(), cells.end(),
+                       [&](const CertificateCell& c) { return t.get(key(c)) == kVisited; });
+  };
+  if (meets(seeds[1], near_goal) || meets(seeds[0], near_start)) {
     res.reason = "no proof: the start is within one step of the goal";
     return res;
   }
@@ -350,12 +434,14 @@ CertificateResult ReachabilityCertifier::certify(const Pose2D& start, const Pose
   // reachable from the start (dir +1).
   Flood fl[2];
   const CellTable* other[2] = {&near_start, &near_goal};
-  const CertificateCell root[2] = {cg, cs};
   std::size_t head[2] = {0, 0};
   bool met[2] = {false, false};
   for (int side = 0; side < 2; ++side) {
-    fl[side].queue.push_back(root[side]);
-    fl[side].table.put(key(root[side]), kVisited);
+    for (const CertificateCell& c : seeds[side]) {
+      if (fl[side].table.get(key(c)) == kVisited) continue;
+      fl[side].queue.push_back(c);
+      fl[side].table.put(key(c), kVisited);
+    }
   }
   bool out_of_budget = false;
   constexpr std::size_t kBatch = 64;

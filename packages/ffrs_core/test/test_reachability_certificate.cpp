@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <random>
+#include <tuple>
 
 #include "ffrs_core/dubins.hpp"
 #include "ffrs_core/planner.hpp"
@@ -166,6 +167,85 @@ TEST(ReachabilityCertificate, ProvesOnlyTheGapTheRobotCannotPass) {
               gap == 21 ? CertificateVerdict::kNotProven : CertificateVerdict::kUnreachable)
         << gap << ": " << c.reason;
   }
+}
+
+/// A pose within `tol` of `p`: position uniform in the disk, heading uniform in the range.
+Pose2D perturbed(std::mt19937& rng, const Pose2D& p, const EndTolerance& tol) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double r = tol.position * std::sqrt(u(rng)), phi = kTwoPi * u(rng);
+  return {p.x + r * std::cos(phi), p.y + r * std::sin(phi), p.yaw + tol.heading * (2 * u(rng) - 1)};
+}
+
+TEST(ReachabilityCertificate, EndCellsAndFansHoldEveryPoseWithinTheTolerance) {
+  auto ctx = test::make_context(test::make_grid(40, 40, 1.0));
+  const auto less = [](const CertificateCell& a, const CertificateCell& b) {
+    return std::tie(a.k, a.iu, a.iv) < std::tie(b.k, b.iu, b.iv);
+  };
+  CertificateParams thin = coarse();
+  thin.cell_across = 0.04;
+  thin.heading_bins = 360;
+  thin.step = 3.0;
+  const EndTolerance tol{0.5, 5.0 * kPi / 180.0};
+  int checked = 0;
+  for (const CertificateParams& cp : {coarse(), thin}) {
+    ReachabilityCertifier cert(ctx, robot(), cp);
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> pos(15.0, 25.0), yaw(-kPi, kPi), len(0.0, cp.step);
+    for (int anchor = 0; anchor < 8; ++anchor) {
+      const Pose2D p{pos(rng), pos(rng), yaw(rng)};
+      std::vector<CertificateCell> cells = cert.end_cells(p, tol), fwd = cert.end_fan(p, tol, +1),
+                                   bwd = cert.end_fan(p, tol, -1);
+      for (auto* v : {&cells, &fwd, &bwd}) std::sort(v->begin(), v->end(), less);
+      const auto in = [&](const std::vector<CertificateCell>& v, const CertificateCell& c) {
+        return std::binary_search(v.begin(), v.end(), c, less);
+      };
+      for (int trial = 0; trial < 300; ++trial) {
+        const Pose2D q = perturbed(rng, p, tol);
+        ASSERT_TRUE(in(cells, cert.cell_of(q))) << anchor << " " << trial;
+        // Forward from q, and backward from q (a forward path of the reversed robot).
+        const Pose2D ahead = random_path_end(rng, q, len(rng), 0.2);
+        Pose2D behind = random_path_end(rng, {q.x, q.y, q.yaw + kPi}, len(rng), 0.2);
+        behind.yaw -= kPi;
+        ASSERT_TRUE(in(fwd, cert.cell_of(ahead))) << anchor << " " << trial;
+        ASSERT_TRUE(in(bwd, cert.cell_of(behind))) << anchor << " " << trial;
+        ++checked;
+      }
+      // Not vacuous: the region is far larger than one cell, the fans larger than the region.
+      EXPECT_GT(cells.size(), 200u);
+      EXPECT_GT(fwd.size(), 4 * cells.size());
+    }
+  }
+  EXPECT_EQ(checked, 2 * 8 * 300);
+}
+
+TEST(ReachabilityCertificate, ATolerantProofStillHoldsUntilTheWrongHeadingIsAllowed) {
+  auto ctx = test::make_context(dead_end_yard());
+  ReachabilityCertifier cert(ctx, robot(), coarse());
+  const EndTolerance slack{0.5, 5.0 * kPi / 180.0};
+  // Leaving the dead end: the goal region of 0.5 m and 5 deg is just as enclosed.
+  const CertificateResult out = cert.certify({5, 10, 0}, {26, 10, kPi}, slack);
+  EXPECT_EQ(out.verdict, CertificateVerdict::kUnreachable) << out.reason;
+  EXPECT_NE(out.reason.find("goal"), std::string::npos) << out.reason;
+  // Entering it facing in and boxed in: the start region too.
+  const CertificateResult in = cert.certify({24, 10, 0}, {5, 10, kPi}, slack);
+  EXPECT_EQ(in.verdict, CertificateVerdict::kUnreachable) << in.reason;
+  EXPECT_NE(in.reason.find("start"), std::string::npos) << in.reason;
+  // Where the tolerance admits a reachable pose the proof must go. Coarser cells keep these
+  // floods small; they still prove both exact goals enclosed, so the tolerance makes the change.
+  CertificateParams cp = coarse();
+  cp.cell = 0.2;
+  cp.heading_bins = 72;
+  ReachabilityCertifier coarser(ctx, robot(), cp);
+  for (const Pose2D& g : {Pose2D{26, 10, kPi}, Pose2D{22, 10, kPi}})
+    ASSERT_EQ(coarser.certify({5, 10, 0}, g).verdict, CertificateVerdict::kUnreachable);
+  // Any goal heading: the robot drives in and stops facing east.
+  EXPECT_EQ(coarser.certify({5, 10, 0}, {26, 10, kPi}, {0.5, kPi}).verdict,
+            CertificateVerdict::kNotProven);
+  // A goal region that reaches out of the dead end (its mouth is at x = 18).
+  EXPECT_EQ(coarser.certify({5, 10, 0}, {22, 10, kPi}, {6.0, 0.0}).verdict,
+            CertificateVerdict::kNotProven);
+  EXPECT_EQ(cert.certify({5, 10, 0}, {26, 10, kPi}, {-0.1, 0.0}).verdict,
+            CertificateVerdict::kInvalid);
 }
 
 TEST(ReachabilityCertificate, NeverProvesASolvedQueryAndBoundsItsLengthFromBelow) {

@@ -29,6 +29,11 @@
  * such path exists (Dolgov et al.'s hybrid-state lattice gives no such guarantee: it is complete
  * only up to its resolution). The abstraction is coarser than the robot (cells let it slip
  * sideways by about a cell per step), so a failed proof says nothing.
+ *
+ * With an EndTolerance the proof covers every path that starts at any pose near the start and
+ * ends at any pose near the goal: the floods start from every cell that can hold such a pose,
+ * and the one-step fans are taken of those cells grown by the tolerance. This makes a proof
+ * robust against checkers that accept ends within a tolerance (the bench README accepts 0.5 m).
  */
 #pragma once
 #include <chrono>
@@ -51,6 +56,14 @@ struct CertificateParams {
   double step = 2.0;                  ///< [m] sample spacing, kappa_max * step <= pi / 2
   std::size_t max_cells = 4'000'000;  ///< flood budget per direction (cells visited)
   double time_budget_s = 30.0;        ///< [s] wall-time budget of one certify() call
+};
+
+/// @brief Slack at both ends of a query: a path may start at any pose whose position lies within
+/// `position` [m] of the start and whose heading lies within `heading` [rad] of the start's (and
+/// likewise end near the goal). Zero: the exact poses.
+struct EndTolerance {
+  double position = 0.0;  ///< [m], >= 0
+  double heading = 0.0;   ///< [rad], in [0, pi]
 };
 
 /// @brief Outcome of certify().
@@ -83,8 +96,10 @@ class ReachabilityCertifier {
   ReachabilityCertifier(std::shared_ptr<const MapContext> map, const RobotModel& robot,
                         const CertificateParams& params);
 
-  /// @brief Tries to prove that no path joins start and goal (both rear-axle poses [m, rad]).
-  CertificateResult certify(const Pose2D& start, const Pose2D& goal);
+  /// @brief Tries to prove that no path joins start and goal (both rear-axle poses [m, rad]),
+  /// or with `tol`, no path from any pose within `tol` of the start to any within `tol` of the
+  /// goal.
+  CertificateResult certify(const Pose2D& start, const Pose2D& goal, const EndTolerance& tol = {});
 
   /// @brief Lower bound [m] on the length of every path from start to goal, by breadth-first
   /// layers of edges of exactly `step` (the last, shorter piece counts 0). Negative when the
@@ -104,6 +119,12 @@ class ReachabilityCertifier {
   /// pose of `c` along a forward path of length exactly `step` (tighter: the end's lateral
   /// offset is bounded for each end heading). Appends to `out`.
   void step_neighbours(const CertificateCell& c, int dir, std::vector<CertificateCell>* out) const;
+  /// @brief Every cell that can hold a pose within `tol` of `pose` ({cell_of(pose)} for a zero
+  /// tolerance); not filtered by possibly_free().
+  std::vector<CertificateCell> end_cells(const Pose2D& pose, const EndTolerance& tol) const;
+  /// @brief The possibly-free cells that can hold a pose reached from (dir = +1) or reaching
+  /// (dir = -1) a pose within `tol` of `pose` along a forward path of length in [0, step].
+  std::vector<CertificateCell> end_fan(const Pose2D& pose, const EndTolerance& tol, int dir) const;
   /// @brief Erosion of the footprint's sides used by possibly_free() [m] (its ends: a little
   /// more, half the along-cell instead of half the across-cell).
   double erosion() const { return erosion_; }
@@ -120,6 +141,19 @@ class ReachabilityCertifier {
   std::vector<OffsetBox> make_boxes(int dir, double min_len, double max_len, bool exact) const;
   void expand(const CertificateCell& c, const std::vector<OffsetBox>& boxes,
               std::vector<CertificateCell>* out) const;
+  /// expand() for a source box of footprint centres in heading cell k's frame: centre (cu, cv)
+  /// [m] from the map origin, half extents hu2 along and hv2 across [m].
+  void expand_box(int k, double cu, double cv, double hu2, double hv2,
+                  const std::vector<OffsetBox>& boxes, std::vector<CertificateCell>* out) const;
+  /// The source boxes of end_cells(): per heading cell k, centre and half extent [m].
+  struct EndBox {
+    int k = 0;
+    double cu = 0, cv = 0, half = 0;
+  };
+  std::vector<EndBox> end_boxes(const Pose2D& pose, const EndTolerance& tol) const;
+  static bool exact_end(const EndTolerance& tol) {
+    return !(tol.position > 0.0) && !(tol.heading > 0.0);
+  }
   std::uint64_t key(const CertificateCell& c) const;
   std::chrono::steady_clock::time_point deadline_from_now() const;
   /// A table holding `cells`.

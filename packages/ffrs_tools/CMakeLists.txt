@@ -34,6 +34,7 @@ target_link_libraries(ffrs_certify PRIVATE ffrs_core::ffrs_core ffrs_io::ffrs_io
   ffrs_tools_warnings)
 
 install(TARGETS ffrs_plan ffrs_bench ffrs_certify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS scripts/ffrs_sitegen.py DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(BUILD_TESTING)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -43,6 +44,7 @@ if(BUILD_TESTING)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_cli.py
       --plan $<TARGET_FILE:ffrs_plan> --bench $<TARGET_FILE:ffrs_bench>
       --certify $<TARGET_FILE:ffrs_certify>
+      --sitegen ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ffrs_sitegen.py
       --map ${FFRS_REPO_CONFIG}/maps/petrochem.yaml --data ${FFRS_TEST_DATA}
       --work ${CMAKE_CURRENT_BINARY_DIR}/cli_test --profiles ${FFRS_REPO_CONFIG}/profiles)
   set_tests_properties(ffrs_tools_cli PROPERTIES TIMEOUT 300)

@@ -76,6 +76,16 @@ int main(int argc, char** argv) {
   app.add_flag("--lower-bounds", lower_bounds,
                "also bound the length of every solved query (slower)");
   app.add_option("--ids", only, "only these query ids");
+  double shrink = 0.0, kappa_max = 0.0;
+  std::string end_tol;
+  app.add_option("--shrink", shrink,
+                 "prove for the footprint shrunk by this much on every side [m]: proofs that "
+                 "survive it do not hang on how a checker samples the footprint");
+  app.add_option("--kappa-max", kappa_max,
+                 "prove for this curvature bound [1/m], at least the problem's (a relaxation)");
+  app.add_option("--end-tolerance", end_tol,
+                 "'position,heading': prove for paths from any pose within position [m] and "
+                 "heading [deg] of the start to any such pose near the goal");
   CLI11_PARSE(app, argc, argv);
 
   auto loaded = ffrs::tools::load_problem_and_map(problem_path, "ffrs_certify");
@@ -88,6 +98,37 @@ int main(int argc, char** argv) {
     std::cerr << "ffrs_certify: " << err << "\n";
     return 2;
   }
+  // Relaxations: each admits every path of the problem, so a proof for them is a proof for it.
+  ffrs::RobotModel robot = problem->robot;
+  robot.footprint.length -= 2.0 * shrink;
+  robot.footprint.width -= 2.0 * shrink;
+  robot.footprint.rear_overhang -= shrink;
+  if (kappa_max != 0.0) robot.kappa_max = kappa_max;
+  ffrs::EndTolerance tol;
+  if (!end_tol.empty()) {
+    double deg = 0.0;
+    if (std::sscanf(end_tol.c_str(), "%lf,%lf", &tol.position, &deg) != 2 ||
+        !(tol.position >= 0.0) || !(deg >= 0.0) || !(deg <= 180.0)) {
+      std::cerr << "ffrs_certify: --end-tolerance wants position,heading with position >= 0 [m] "
+                   "and heading in [0, 180] [deg], got '"
+                << end_tol << "'\n";
+      return 2;
+    }
+    tol.heading = deg * ffrs::kPi / 180.0;
+  }
+  if (!(shrink >= 0.0) || !(robot.footprint.width > 0.0) || !(robot.footprint.length > 0.0) ||
+      !(robot.kappa_max >= problem->robot.kappa_max) || !std::isfinite(robot.kappa_max)) {
+    std::cerr << "ffrs_certify: --shrink must be >= 0 and leave a footprint, --kappa-max must "
+                 "be finite and at least the problem's "
+              << problem->robot.kappa_max << " 1/m (only relaxations keep a proof sound)\n";
+    return 2;
+  }
+  if (shrink > 0.0 || kappa_max != 0.0 || !end_tol.empty())
+    std::printf(
+        "relaxed: footprint %.3g x %.3g m (overhang %.3g m), kappa_max %.4g 1/m, ends "
+        "within %.3g m and %.3g deg\n",
+        robot.footprint.length, robot.footprint.width, robot.footprint.rear_overhang,
+        robot.kappa_max, tol.position, tol.heading * 180.0 / ffrs::kPi);
   std::vector<std::unique_ptr<ffrs::ReachabilityCertifier>> certs;
   std::vector<std::string> labels;
   for (const std::string& t : tiers) {
@@ -99,7 +140,7 @@ int main(int argc, char** argv) {
     }
     for (double st : steps) {
       c.step = st;
-      certs.push_back(std::make_unique<ffrs::ReachabilityCertifier>(ctx, problem->robot, c));
+      certs.push_back(std::make_unique<ffrs::ReachabilityCertifier>(ctx, robot, c));
       char buf[96];
       std::snprintf(buf, sizeof buf, "cells %.3gx%.3g m, %d headings, step %.3g m", c.cell,
                     c.cell_across, c.heading_bins, st);
@@ -128,7 +169,7 @@ int main(int argc, char** argv) {
       ++failed;
       ffrs::CertificateResult r;
       for (std::size_t i = 0; i < certs.size(); ++i) {
-        r = certs[i]->certify(q.start, q.goal);
+        r = certs[i]->certify(q.start, q.goal, tol);
         if (r.verdict != ffrs::CertificateVerdict::kNotProven) {
           r.reason += " (" + labels[i] + ")";
           break;

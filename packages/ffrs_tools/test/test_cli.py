@@ -9,6 +9,7 @@ import argparse
 import csv
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -54,6 +55,7 @@ def main():
     ap.add_argument("--plan", required=True)
     ap.add_argument("--bench", required=True)
     ap.add_argument("--certify", required=True)
+    ap.add_argument("--sitegen", required=True)
     ap.add_argument("--map", required=True)
     ap.add_argument("--data", required=True)
     ap.add_argument("--work", required=True)
@@ -141,12 +143,70 @@ def main():
                       f"bound above the path for {c['id']}: {c}")
             else:
                 check(c["verdict"] == "-", f"solved query {c['id']} got verdict {c['verdict']}")
+    proven = re.search(r"proven infeasible (\d+)", log)
+    # Relaxed (a smaller footprint, a tighter turn, ends within 0.5 m and 5 deg): a relaxation
+    # admits more paths, so it proves at most what the exact problem proves.
+    rc, rlog = run([a.certify, "--problem", os.path.join(a.data, "problem.yaml"), "--run", bout,
+                    "--cells", "0.2,0.2,72", "--step", "2", "--time-budget", "2",
+                    "--shrink", "0.1", "--kappa-max", "0.22", "--end-tolerance", "0.5,5"])
+    check(rc == 0 and "relaxed: footprint 2.8 x 1.8 m" in rlog and "kappa_max 0.22" in rlog,
+          f"ffrs_certify relaxed run failed: {rlog}")
+    rproven = re.search(r"proven infeasible (\d+)", rlog)
+    check(proven is not None and rproven is not None and
+          int(rproven.group(1)) <= int(proven.group(1)),
+          f"relaxed proofs exceed the exact ones: {log} / {rlog}")
+    for bad_args, what in ((["--kappa-max", "0.1"], "--kappa-max"),
+                           (["--end-tolerance", "0.5"], "--end-tolerance"),
+                           (["--shrink", "1.5"], "--shrink")):
+        rc, blog = run([a.certify, "--problem", os.path.join(a.data, "problem.yaml"), "--run",
+                        bout] + bad_args)
+        check(rc == 2 and what in blog, f"bad {what} not rejected: {blog}")
     rc, log = run([a.certify, "--problem", os.path.join(a.data, "problem.yaml"), "--run",
                    "/nonexistent"])
     check(rc == 2 and "summary.csv" in log, f"missing run not reported: {log}")
     rc, log = run([a.certify, "--problem", os.path.join(a.data, "problem.yaml"), "--run", bout,
                    "--cells", "0.1,x,9"])
     check(rc == 2 and "--cells" in log, f"bad --cells not reported: {log}")
+
+    # 3c. ffrs_sitegen: each kind gives a problem folder ffrs_bench runs; queries are free and
+    # apart; the same seed gives the same files, another seed another site.
+    def sitegen(kind, seed, folder):
+        return run([sys.executable, a.sitegen, "--kind", kind, "--seed", str(seed), "--queries",
+                    "12", "--out", os.path.join(a.work, folder)])
+    for kind in ("petrochem", "congested", "open"):
+        folder = os.path.join(a.work, "site_" + kind)
+        rc, log = sitegen(kind, 5, "site_" + kind)
+        check(rc == 0 and "12 queries" in log, f"ffrs_sitegen {kind} failed: {log}")
+        if rc != 0:
+            continue
+        with open(os.path.join(folder, "field.pgm"), "rb") as f:
+            pgm = f.read()
+        check(pgm.startswith(b"P5\n300 150\n255\n"), f"{kind}: bad PGM header {pgm[:20]}")
+        pix = pgm[len(b"P5\n300 150\n255\n"):]
+        occupied = pix.count(0) / len(pix)
+        check(len(pix) == 300 * 150 and 0.03 < occupied < 0.5,
+              f"{kind}: {len(pix)} pixels, occupied share {occupied:.3f}")
+        with open(os.path.join(folder, "queries.csv")) as f:
+            qs = list(csv.DictReader(f))
+        check(len(qs) == 12, f"{kind}: {len(qs)} queries")
+        for q in qs:
+            s, g = (float(q["sx"]), float(q["sy"])), (float(q["gx"]), float(q["gy"]))
+            check(math.dist(s, g) >= 10.0 and all(0 < v < 300 for v in (s[0], g[0])) and
+                  all(0 < v < 150 for v in (s[1], g[1])), f"{kind}: query {q}")
+        rc, log = run([a.bench, "--problem", os.path.join(folder, "problem.yaml"), "--smoother",
+                       "proposed", "--out", os.path.join(a.work, "bench_" + kind)])
+        # Start and goal footprints are free: no query may fail for a pose in collision.
+        check(rc == 0 and "in_collision" not in open(
+            os.path.join(a.work, "bench_" + kind, "summary.csv")).read(),
+              f"ffrs_bench on the {kind} site failed: {log}")
+    rc, _ = sitegen("open", 5, "site_open_again")
+    same = lambda f: open(os.path.join(a.work, "site_open", f), "rb").read() == open(
+        os.path.join(a.work, "site_open_again", f), "rb").read()
+    check(rc == 0 and same("field.pgm") and same("queries.csv"), "ffrs_sitegen is not repeatable")
+    rc, _ = sitegen("open", 6, "site_open_other")
+    check(rc == 0 and open(os.path.join(a.work, "site_open_other", "field.pgm"), "rb").read() !=
+          open(os.path.join(a.work, "site_open", "field.pgm"), "rb").read(),
+          "ffrs_sitegen gives the same site for another seed")
 
     # 4. Vehicle profiles: the haul truck (9 m radius) plans the default query within its own
     # curvature limit; the bench tool accepts a profile; a broken profile names the key.

@@ -126,6 +126,8 @@ bool validate(const PlannerParams& p, std::string* error) {
     return fail("enclosure_erosion must be in [0, a quarter of the footprint's shorter side) m");
   if (!(p.normal_share > 0 && p.normal_share <= 1)) return fail("normal_share must be in (0, 1]");
   if (!(p.tight_step > 0 && p.tight_step <= 20)) return fail("tight_step must be in (0, 20] m");
+  if (!(p.tight_heading_bins == 0 || (p.tight_heading_bins >= 8 && p.tight_heading_bins <= 1440)))
+    return fail("tight_heading_bins must be 0 (the search's) or in [8, 1440]");
   if (!(p.max_heading_error > 0 && p.max_heading_error <= kPi))
     return fail("max_heading_error must be in (0, pi] rad");
   return true;
@@ -174,6 +176,7 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
   if (params_.tight_retry) {
     SearchParams tp = params_.search;
     tp.step = params_.tight_step;
+    if (params_.tight_heading_bins > 0) tp.heading_bins = params_.tight_heading_bins;
     tp.curvature_steps = params_.search.curvature_steps + 1;
     tp.enclosure_check_after = 1;  // the normal search already failed: check at once
     // A second, larger enclosure check once the retry has not succeeded quickly: its verdict is

@@ -62,6 +62,7 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"enclosure_erosion", number(&p.enclosure_erosion)},
              {"tight_margin", number(&p.tight_margin)},
              {"tight_step", number(&p.tight_step)},
+             {"tight_heading_bins", number(&p.tight_heading_bins)},
              {"tight_kappa_margin", number(&p.tight_kappa_margin)},
              {"fallback", boolean(&p.fallback)}};
 }

@@ -15,6 +15,31 @@ namespace {
 
 double deg(double d) { return d * kPi / 180.0; }
 
+TEST(DefaultMapPlanning, FinerRetryHeadingBinsLeaveAWallThatCoarseBinsDoNot) {
+  // Query 335 of a generated petrochem site (ffrs_sitegen.py --kind petrochem --seed 11): the
+  // start faces a process block at 0.5 m, so the robot must turn away at once. With the
+  // search's 72 heading bins every stage explores its few states without a way out (a primitive
+  // that leads nowhere takes the bin of the one that leads out); retries at 144 bins find it.
+  std::string err;
+  auto map = load_map_yaml(std::string(FFRS_IO_TEST_DATA_DIR) + "/sitegen_petrochem_11.yaml", &err);
+  ASSERT_TRUE(map) << err;
+  auto ctx = std::make_shared<const MapContext>(std::move(*map));
+  const Pose2D s{88.5293, 55.1798, 2.440051}, g{144.8816, 19.8423, -2.286858};
+  PlannerParams p;
+  p.search.time_budget = 30.0;  // verdicts, not times (sanitizer builds)
+  const PlanResult coarse = Planner(ctx, p).plan(s, g);
+  EXPECT_EQ(coarse.status, PlanStatus::kNoPath) << coarse.reason;
+  p.tight_heading_bins = 144;
+  const PlanResult fine = Planner(ctx, p).plan(s, g);
+  ASSERT_EQ(fine.status, PlanStatus::kOk) << fine.reason;
+  const PathEvaluation e = evaluate_path(ctx->grid, p.robot.footprint, 0.2, fine.path, s, g);
+  EXPECT_FALSE(e.erroneous);
+  EXPECT_FALSE(e.collision);
+  EXPECT_FALSE(e.reverse);
+  p.tight_heading_bins = 4;  // out of range: a clear error, no search
+  EXPECT_EQ(Planner(ctx, p).plan(s, g).status, PlanStatus::kInvalidInput);
+}
+
 TEST(DefaultMapPlanning, GoalReachableOnlyAlongAWallIsNotCalledEnclosed) {
   // public-petrochem query 47: the goal, heading -33 deg, 3.4 m from the site's west wall, can
   // only be entered down along the wall, 0.07 m from it, then a left turn at the retries'

@@ -101,6 +101,20 @@ TEST(VehicleProfile, HeuristicCellIsReadAndRangeChecked) {
   EXPECT_DOUBLE_EQ(v.params.search.heuristic_cell, 0.5);
 }
 
+TEST(VehicleProfile, TightHeadingBinsIsReadAndRangeChecked) {
+  VehicleProfile v;
+  std::string err;
+  EXPECT_EQ(v.params.tight_heading_bins, 0);
+  ASSERT_TRUE(parse_vehicle_profile("planner: {tight_heading_bins: 144}\n", &v, &err)) << err;
+  EXPECT_EQ(v.params.tight_heading_bins, 144);
+  for (const char* bad :
+       {"planner: {tight_heading_bins: 4}\n", "planner: {tight_heading_bins: 5000}\n"}) {
+    EXPECT_FALSE(parse_vehicle_profile(bad, &v, &err)) << bad;
+    EXPECT_NE(err.find("tight_heading_bins"), std::string::npos) << err;
+  }
+  EXPECT_EQ(v.params.tight_heading_bins, 144);
+}
+
 TEST(VehicleProfile, ErrorsNameTheKeyAndLeaveTheProfileUnchanged) {
   VehicleProfile v;
   v.name = "before";

@@ -52,8 +52,8 @@ struct PlannerParams {
   double max_heading_error = 0.1;       ///< [rad] end segments vs start/goal yaw
   /// When the search finds no path with `collision_margin` (or runs out of its share of the
   /// budget), retry once with a tight configuration: margin `tight_margin`, primitives of
-  /// `tight_step`, one more curvature level, search curvature (1 - tight_kappa_margin) *
-  /// kappa_max and no lead segments.
+  /// `tight_step`, one more curvature level, `tight_heading_bins` heading bins, search curvature
+  /// (1 - tight_kappa_margin) * kappa_max and no lead segments.
   bool tight_retry = true;
   /// When the tight retry fails too, a last retry with margin `final_margin` (close to the
   /// validation margin; same primitives as the tight retry): for goals and passages that leave
@@ -73,6 +73,12 @@ struct PlannerParams {
   double tight_kappa_margin = 0.01;
   double tight_margin = 0.1;  ///< [m]
   double tight_step = 1.0;    ///< [m]
+  /// Heading bins of both retries (0: those of the search). Finer bins than the search's 72
+  /// help next to walls, where a 5 deg bin can go to a primitive that leads nowhere instead of
+  /// the one that leads out: at 144, 4 of the 91 failures of a generated petrochem site were
+  /// planned, none on five other sites, and public-congested's time p99 rose 2.6x (retries
+  /// explore more states). Off by default.
+  int tight_heading_bins = 0;
   /// Return a fallback (earlier iterate, unsmoothed path) when the smoothed path fails
   /// validation. Off only to reproduce the paper's "original" numbers: the smoothed path is then
   /// returned as is with status kInvalidPath.

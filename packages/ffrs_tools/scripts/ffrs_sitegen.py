@@ -216,11 +216,25 @@ def disc_components(site, radius=1.0):
             if (abs(di) - 0.5) ** 2 + (abs(dj) - 0.5) ** 2 <= (radius / site.res) ** 2 or
             (di == 0 and dj == 0)]
     w, h = site.w, site.h
+    cells = site.cells
     ok = bytearray(w * h)
     for j in range(r, h - r):
         for i in range(r, w - r):
-            if all(site.cells[(j + dj) * w + i + di] == FREE for di, dj in offs):
-                ok[j * w + i] = 1
+            ok[j * w + i] = cells[j * w + i] == FREE
+    # Clear the disc around every blocked cell that borders a free one (inner blocked cells are
+    # covered by their border's discs).
+    for j in range(h):
+        for i in range(w):
+            k = j * w + i
+            if cells[k] == FREE:
+                continue
+            if not any(0 <= ni < w and 0 <= nj < h and cells[nj * w + ni] == FREE
+                       for ni, nj in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1))):
+                continue
+            for di, dj in offs:
+                ni, nj = i + di, j + dj
+                if 0 <= ni < w and 0 <= nj < h:
+                    ok[nj * w + ni] = 0
     label = [0] * (w * h)
     n = 0
     for start in range(w * h):

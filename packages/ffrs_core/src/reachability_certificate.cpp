@@ -288,14 +288,20 @@ void ReachabilityCertifier::expand_box(int k, double cu, double cv, double hu2, 
 
 std::vector<CertificateCell> ReachabilityCertifier::one_step_cells(const CertificateCell& end,
                                                                    int dir) const {
-  std::vector<CertificateCell> cand{end}, out;
+  std::vector<CertificateCell> cand{end};
   neighbours(end, dir, 0.0, p_.step, &cand);
+  return distinct_free(cand, &end);
+}
+
+std::vector<CertificateCell> ReachabilityCertifier::distinct_free(
+    const std::vector<CertificateCell>& cand, const CertificateCell* keep) const {
+  std::vector<CertificateCell> out;
   CellTable seen;
   for (const CertificateCell& c : cand) {
     const std::uint64_t k = key(c);
     if (seen.get(k) != CellTable::kAbsent) continue;
     seen.put(k, kVisited);
-    if (c == end || possibly_free(c)) out.push_back(c);
+    if ((keep && c == *keep) || possibly_free(c)) out.push_back(c);
   }
   return out;
 }
@@ -350,18 +356,11 @@ std::vector<CertificateCell> ReachabilityCertifier::end_fan(const Pose2D& pose,
                                                             int dir) const {
   if (exact_end(tol)) return one_step_cells(cell_of(pose), dir);
   // The fan of the tolerance region: each heading cell's disk, as a square source box.
-  std::vector<CertificateCell> cand = end_cells(pose, tol), out;
+  std::vector<CertificateCell> cand = end_cells(pose, tol);
   const std::vector<OffsetBox> boxes = make_boxes(dir, 0.0, p_.step, false);
   for (const EndBox& b : end_boxes(pose, tol))
     expand_box(b.k, b.cu, b.cv, b.half, b.half, boxes, &cand);
-  CellTable seen;
-  for (const CertificateCell& c : cand) {
-    const std::uint64_t k = key(c);
-    if (seen.get(k) != CellTable::kAbsent) continue;
-    seen.put(k, kVisited);
-    if (possibly_free(c)) out.push_back(c);
-  }
-  return out;
+  return distinct_free(cand, nullptr);
 }
 
 ReachabilityCertifier::CellTable ReachabilityCertifier::table_of(

@@ -166,6 +166,9 @@ class ReachabilityCertifier {
   /// `end`'s cell and the possibly-free cells of poses that reach it (dir = -1) or are reached
   /// from it (dir = +1) within one step.
   std::vector<CertificateCell> one_step_cells(const CertificateCell& end, int dir) const;
+  /// The distinct cells of `cand` that are possibly free (and `*keep`, when given), in order.
+  std::vector<CertificateCell> distinct_free(const std::vector<CertificateCell>& cand,
+                                             const CertificateCell* keep) const;
 
   std::shared_ptr<const MapContext> map_;
   RobotModel robot_;

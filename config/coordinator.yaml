@@ -2,6 +2,8 @@
 dds:
   domain_id: 0
   topic_prefix: ""
+  map_wait: 5.0                  # [s] a mission before the map or the robots' poses is held
+                                 # this long, then rejected with the reason
   # security: {keystore: DIR, identity: coordinator}  # DDS Security (scripts/make_keystore.sh); relative DIR: from the cwd
 frame_id: map
 state_file: ""                   # file keeping the published plans across restarts ("": none);

@@ -3,6 +3,8 @@
 dds:
   domain_id: 0            # DDS domain
   topic_prefix: ""        # inserted after "rt/" in every topic name (test isolation)
+  map_wait: 5.0           # [s] a request that arrives before the first map is held this long
+                          # (the map publisher may still be in discovery), then no_map
   # security: {keystore: DIR, identity: planner}  # DDS Security (scripts/make_keystore.sh); relative DIR: from the cwd
 topics:                   # ROS 2 names without the "rt/" prefix
   map: map                              # nav_msgs/OccupancyGrid, transient local

@@ -63,9 +63,12 @@ else
   PIDS+=($!)
 fi
 
+# ffrs_goal waits until the planner reports the map (a planner started a moment ago may still
+# be discovering the map publisher); the planner also holds an early request (dds.map_wait).
 echo "== one goal for the planner component (rt/ffrs/plan_request -> rt/plan)"
+goal_rc=0
 ffrs_goal --domain "$DOMAIN" --robot shooter --start 20,10,90 --x 262 --y 118 --yaw -90 \
-  --timeout 60 --path-out "$OUT/planner_path.csv" || true
+  --timeout 60 --path-out "$OUT/planner_path.csv" || goal_rc=$?
 echo
 echo "== the demo mission for the fleet coordinator (rt/ffrs/mission)"
 rc=0
@@ -73,9 +76,13 @@ ffrs_mission --domain "$DOMAIN" "${MISSION[@]}" --timeout 60 --out "$OUT" \
   --picture "$OUT/mission.png" || rc=$?
 if [ "$MODE" = containers ]; then scripts/containers.sh down; trap - EXIT; else stop_all; fi
 echo
+if [ $goal_rc -ne 0 ]; then
+  echo "demo: the planner's goal was not planned (exit $goal_rc); logs in $OUT" >&2
+fi
 if [ $rc -eq 0 ]; then
   echo "demo: mission planned; picture $OUT/mission.png, routes $OUT/*.csv"
 else
   echo "demo: the mission was not planned or a check failed (exit $rc); logs in $OUT" >&2
 fi
+[ $goal_rc -eq 0 ] || exit $goal_rc
 exit $rc

@@ -1,15 +1,20 @@
 #!/usr/bin/env bash
-# Installs the Debian packages ffrs needs to build, test and run its demo. Idempotent: installs
-# only what is missing (after apt-get update). Debian 12 (bookworm).
+# Installs the Debian packages ffrs needs to build, test and run its demo on a bare Debian 12
+# (bookworm, minbase) system. Idempotent: installs only what is missing (after apt-get update).
+# Packages are installed without their recommends, so every package that a README command
+# uses is named here (python3-colcon-bash writes install/setup.bash, openssl makes the test
+# keystores).
 set -euo pipefail
 PKGS=(
   build-essential cmake g++ python3
   colcon python3-colcon-cmake python3-colcon-test-result python3-colcon-recursive-crawl
   python3-colcon-metadata python3-colcon-parallel-executor python3-colcon-package-selection
-  python3-colcon-output
+  python3-colcon-output python3-colcon-bash python3-colcon-library-path
+  python3-colcon-package-information python3-colcon-devtools
   libyaml-cpp-dev libcli11-dev googletest libgtest-dev
   cyclonedds-dev cyclonedds-tools libfastrtps-dev libfastcdr-dev fastddsgen
   librsvg2-bin   # PNG pictures (rsvg-convert); SVG is always written
+  openssl        # the DDS Security keystores of the tests (scripts/make_keystore.sh)
 )
 missing=()
 for p in "${PKGS[@]}"; do

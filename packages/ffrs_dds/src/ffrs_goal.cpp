@@ -2,6 +2,9 @@
 // (status, reason, length, time). Exit code 0 for ok, 1 for any other status, 3 on timeout: no
 // status within --timeout, or every planner that was matched when the request was written has
 // disappeared (killed, crashed) before answering, so the request is lost.
+// Before sending, it waits (--map-wait, default 10 s) until the planner reports that it has a
+// map: its status "map accepted" (transient local, so a planner that took the map before this
+// tool started is seen too) or an answer that needs a map; then it sends in any case.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -15,6 +18,7 @@
 #include "ffrs_dds/cli_security.hpp"
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
+#include "ffrs_dds/planner_node.hpp"
 #include "ffrs_io/pose_text.hpp"
 #include "ffrs_msgs/msg/PlanRequest.h"
 #include "ffrs_msgs/msg/PlanStatus.h"
@@ -32,6 +36,47 @@ std::vector<dds_instance_handle_t> matched_writers(dds_entity_t reader) {
   return h;
 }
 
+/// True when a planner's status shows that it holds a map: the map's acceptance, or an answer
+/// that only a planner with a map gives (ok and the search outcomes).
+bool shows_map(const ffrs_msgs_msg_dds__PlanStatus_& st) {
+  using ffrs::dds::StatusCode;
+  const auto c = static_cast<StatusCode>(st.status);
+  if (c == StatusCode::kAccepted) return st.request_id && std::string(st.request_id) == "map";
+  return c == StatusCode::kOk || c == StatusCode::kNoPath || c == StatusCode::kTimeout ||
+         c == StatusCode::kStartOutsideMap || c == StatusCode::kGoalOutsideMap ||
+         c == StatusCode::kStartInCollision || c == StatusCode::kGoalInCollision ||
+         c == StatusCode::kInvalidPath;
+}
+
+/// Waits up to `seconds` for a status of `status_r` that shows a map; true when one came.
+bool wait_for_map(dds_entity_t participant, dds_entity_t status_r, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  const dds_entity_t ws = ffrs::dds::check(dds_create_waitset(participant), "waitset");
+  const dds_entity_t rc = ffrs::dds::check(
+      dds_create_readcondition(
+          status_r, DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE),
+      "readcondition");
+  dds_waitset_attach(ws, rc, 0);
+  bool seen = false;
+  while (!seen) {
+    const double left =
+        std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+    if (left <= 0) break;
+    dds_waitset_wait(ws, nullptr, 0, DDS_SECS(std::min(0.2, left)));
+    void* samples[16] = {};
+    dds_sample_info_t infos[16];
+    // read, not take: the statuses stay for the answer loop (it skips other request ids)
+    const dds_return_t n = dds_read(rc, samples, infos, 16, 16);
+    for (int i = 0; i < n && !seen; ++i)
+      seen = infos[i].valid_data &&
+             shows_map(*static_cast<const ffrs_msgs_msg_dds__PlanStatus_*>(samples[i]));
+    if (n > 0) dds_return_loan(rc, samples, n);
+  }
+  dds_delete(ws);
+  dds_delete(rc);
+  return seen;
+}
+
 /// The timeout outcome: printed like a status so that callers parse one format.
 int print_timeout(const std::string& request_id, const std::string& reason) {
   std::printf("request: %s\nstatus: timeout\nreason: %s\n", request_id.c_str(), reason.c_str());
@@ -42,7 +87,7 @@ int print_timeout(const std::string& request_id, const std::string& reason) {
 
 int main(int argc, char** argv) {
   CLI::App app{"ffrs_goal: send a goal to the ffrs planner and wait for its status"};
-  double x = 0, y = 0, yaw_deg = 0, timeout = 20.0, time_budget = 0.0;
+  double x = 0, y = 0, yaw_deg = 0, timeout = 20.0, time_budget = 0.0, map_wait = 10.0;
   std::string start_s, robot_pose_s, robot, prefix, id, smoother, frame = "map", path_out;
   int domain = 0;
   bool goal_pose = false;
@@ -64,6 +109,10 @@ int main(int argc, char** argv) {
   app.add_option("--frame", frame, "frame_id of the poses");
   app.add_option("--timeout", timeout, "seconds to wait for the status");
   app.add_option("--path-out", path_out, "write the received path as CSV (seq,x,y,yaw)");
+  app.add_option("--map-wait", map_wait,
+                 "seconds to wait until the planner reports a map before sending (0: send at "
+                 "once; the planner itself holds an early request for its dds.map_wait)")
+      ->check(CLI::Range(0.0, 600.0));
   CLI11_PARSE(app, argc, argv);
   const ffrs::Pose2D goal{x, y, yaw_deg * ffrs::kPi / 180.0};
   ffrs::Pose2D start{}, robot_pose{};
@@ -93,6 +142,12 @@ int main(int argc, char** argv) {
         p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, "plan"), Profile::kPlan);
     if (!ffrs::dds::wait_for_writers(status_r, 1, timeout)) {
       return print_timeout(id, "no planner found on " + ros_topic(prefix, "ffrs/plan_status"));
+    }
+    if (map_wait > 0 && !wait_for_map(p.get(), status_r, std::min(map_wait, timeout))) {
+      std::fprintf(stderr,
+                   "ffrs_goal: the planner reported no map within %.1f s; sending the request "
+                   "anyway\n",
+                   std::min(map_wait, timeout));
     }
     if (!robot_pose_s.empty()) {
       const dds_entity_t w = p.writer(&geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc,

@@ -24,6 +24,7 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
                                                       {"identity", text(&cfg->security.identity)}};
   const std::map<std::string, Setter> dds_fields{{"domain_id", number(&cfg->domain_id)},
                                                  {"topic_prefix", text(&cfg->topic_prefix)},
+                                                 {"map_wait", number(&cfg->map_wait)},
                                                  {"security", section(&security_fields)}};
   const std::map<std::string, Setter> topic_fields{
       {"map", text(&cfg->topics.map)},
@@ -72,6 +73,10 @@ bool parse_planner_config(const std::string& yaml_text, PlannerNodeConfig* cfg,
   }
   if (cfg->domain_id < 0 || cfg->domain_id > 232) {
     *error = "key 'dds.domain_id': must be in [0, 232]";
+    return false;
+  }
+  if (!(cfg->map_wait >= 0 && cfg->map_wait <= 600)) {
+    *error = "key 'dds.map_wait': must be in [0, 600] s";
     return false;
   }
   if (!cfg->topic_prefix.empty() && !valid_topic_name(cfg->topic_prefix + "x")) {

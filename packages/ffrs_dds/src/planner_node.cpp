@@ -119,9 +119,10 @@ int PlannerNode::run() {
                cfg_.robot_id.c_str(), cfg_.domain_id, cfg_.topic_prefix.c_str(),
                cfg_.topics.map.c_str(), cfg_.topics.goal.c_str(), cfg_.topics.plan_request.c_str(),
                cfg_.topics.plan.c_str());
+  dds_duration_t wait = DDS_INFINITY;
   while (true) {
     dds_attach_t triggered[8];
-    const dds_return_t n = dds_waitset_wait(waitset_, triggered, 8, DDS_INFINITY);
+    const dds_return_t n = dds_waitset_wait(waitset_, triggered, 8, wait);
     if (n < 0) {
       std::fprintf(stderr, "ffrs_planner: waitset: %s\n", dds_strretcode(n));
       return 1;
@@ -133,7 +134,7 @@ int PlannerNode::run() {
     take_poses();
     take_goals();
     take_requests();
-    serve_pending();
+    wait = map_ ? (serve_pending(), DDS_INFINITY) : hold_without_map();
   }
   std::fprintf(stderr, "ffrs_planner: shutting down\n");
   return 0;
@@ -208,6 +209,7 @@ void PlannerNode::take_goals() {
     rq.robot = cfg_.robot_id;
     rq.source = "goal_pose";
     rq.goal = *goal;
+    rq.received = std::chrono::steady_clock::now();
     pending_.push_back(rq);
   });
 }
@@ -232,6 +234,7 @@ void PlannerNode::take_requests() {
     rq.goal = f->goal;
     rq.has_start = f->has_start;
     rq.start = f->start;
+    rq.received = std::chrono::steady_clock::now();
     pending_.push_back(rq);
   });
 }
@@ -250,6 +253,37 @@ void PlannerNode::serve_pending() {
     }
     plan_one(rq);
   }
+}
+
+dds_duration_t PlannerNode::hold_without_map() {
+  const auto now = std::chrono::steady_clock::now();
+  const auto wait = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(cfg_.map_wait));
+  std::deque<Request> held;
+  auto next = std::chrono::steady_clock::time_point::max();
+  while (!pending_.empty()) {
+    Request rq = std::move(pending_.front());
+    pending_.pop_front();
+    bool superseded = false;
+    for (const Request& later : pending_) superseded = superseded || later.robot == rq.robot;
+    if (superseded) {
+      publish_status(rq.id, rq.robot, StatusCode::kSuperseded,
+                     "superseded by a newer request for robot '" + rq.robot + "'");
+    } else if (now - rq.received >= wait) {
+      char why[64];
+      std::snprintf(why, sizeof why, " (waited %.1f s)", cfg_.map_wait);
+      publish_status(
+          rq.id, rq.robot, StatusCode::kNoMap,
+          "no map received yet on " + ros_topic(cfg_.topic_prefix, cfg_.topics.map) + why);
+    } else {
+      next = std::min(next, rq.received + wait);
+      held.push_back(std::move(rq));
+    }
+  }
+  pending_ = std::move(held);
+  if (pending_.empty()) return DDS_INFINITY;
+  const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(next - now).count();
+  return std::max<dds_duration_t>(left, DDS_MSECS(1));
 }
 
 bool PlannerNode::cancel_requested(const std::string& robot) {
@@ -283,7 +317,7 @@ Planner* PlannerNode::planner_for(const std::string& smoother, std::string* err)
 }
 
 void PlannerNode::plan_one(const Request& rq) {
-  if (!map_) {
+  if (!map_) {  // defensive: requests are served only once a map is held
     publish_status(rq.id, rq.robot, StatusCode::kNoMap,
                    "no map received yet on " + ros_topic(cfg_.topic_prefix, cfg_.topics.map));
     return;

@@ -221,4 +221,38 @@ int run_client(const ClientOptions& o, std::ostream& out, std::ostream& err) {
   return kExitOk;
 }
 
+int run_map_server(const ClientOptions& o, std::ostream& out, std::ostream& err) {
+  warn_if_no_profiles(err);
+  std::string error;
+  const auto map = ffrs::io::load_map_yaml(o.map_yaml, &error);
+  if (!map) {
+    err << "error: cannot load map " << o.map_yaml << ": " << error << "\n";
+    return kExitUsage;
+  }
+  Session session;
+  if (!session.init(o.domain, &error)) {
+    err << "error: " << error << "\n";
+    return kExitUsage;
+  }
+  const std::string map_topic = dds_topic(o.prefix, "map");
+  fdds::DataWriter* w =
+      session.writer(session.topic(map_topic, new nm::OccupancyGrid_PubSubType()), true, 1, true);
+  if (w == nullptr) {
+    err << "error: cannot create the writer of " << map_topic << "\n";
+    return kExitUsage;
+  }
+  auto msg = to_occupancy_grid(*map, now_stamp());
+  if (!w->write(&msg)) {
+    err << "error: cannot write the map on " << map_topic << "\n";
+    return kExitUsage;
+  }
+  out << "map: published on " << map_topic << " for " << fmt("%.1f", o.map_server_s) << " s\n"
+      << std::flush;
+  std::this_thread::sleep_for(std::chrono::duration<double>(o.map_server_s));
+  fdds::PublicationMatchedStatus st;
+  w->get_publication_matched_status(st);
+  out << "map: " << st.total_count << " reader(s) matched\n";
+  return kExitOk;
+}
+
 }  // namespace ffrs::fastdds_client

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     std::cout << fc::usage();
     return fc::kExitOk;
   }
+  if (options->map_server_s > 0) return fc::run_map_server(*options, std::cout, std::cerr);
   return options->mission ? fc::run_mission(*options, std::cout, std::cerr)
                           : fc::run_client(*options, std::cout, std::cerr);
 }

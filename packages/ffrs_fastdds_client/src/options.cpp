@@ -40,6 +40,7 @@ std::string usage() {
          "                           [--domain N] [--prefix P] [--timeout S] [--request-id ID]\n"
          "                           [--use-goal-pose] [--path-out FILE] [--robot-id ID]\n"
          "                           [--smoother NAME] [--time-budget S]\n"
+         "       ffrs_fastdds_client --map-server S --map MAP.yaml [--domain N] [--prefix P]\n"
          "       ffrs_fastdds_client --mission --target x,y,yaw_deg --source x,y[,yaw_deg]\n"
          "                           [--shooter-pose x,y,yaw_deg] [--hose-pose x,y,yaw_deg]\n"
          "                           [--mission-id ID] [--hose-length M] [--map MAP.yaml]\n"
@@ -89,7 +90,10 @@ std::string usage() {
          "  --out DIR          write the routes as shooter.csv, hose.csv, rollback.csv and\n"
          "                     laid_hose.csv (seq,x,y,yaw in m, m, rad) into DIR (created)\n"
          "\n"
-         "Both modes:\n"
+         "Map-server mode (--map-server S): publishes --map on rt/<P>map as a ROS 2 map_server\n"
+         "does (reliable, transient local, Fast DDS's default 3 s heartbeat) for S seconds.\n"
+         "\n"
+         "All modes:\n"
          "  --domain N         DDS domain id, 0..232 (default 0)\n"
          "  --prefix P         inserted after \"rt/\" in every topic name, e.g. \"t1/\"\n"
          "  --timeout S        overall deadline in seconds (default 20)\n"
@@ -146,6 +150,10 @@ std::optional<ClientOptions> parse_args(int argc, const char* const* argv, std::
       o.help = true;
     } else if (arg == "--mission") {
       o.mission = true;
+    } else if (arg == "--map-server") {
+      if (!value(&v)) return fail(arg + " needs a value");
+      if (!parse_double(v, &o.map_server_s) || o.map_server_s <= 0.0 || o.map_server_s > 86400.0)
+        return fail("--map-server: expected seconds in (0, 86400]");
     } else if (arg == "--use-goal-pose") {
       o.use_goal_pose = true;
       goal_only.push_back(arg);
@@ -221,6 +229,14 @@ std::optional<ClientOptions> parse_args(int argc, const char* const* argv, std::
     }
   }
   if (o.help) return o;
+  if (o.map_server_s > 0) {
+    if (o.mission) return fail("--map-server cannot be used with --mission");
+    if (!goal_only.empty()) return fail(goal_only.front() + " cannot be used with --map-server");
+    if (!mission_only.empty())
+      return fail(mission_only.front() + " cannot be used with --map-server");
+    if (o.map_yaml.empty()) return fail("--map is required with --map-server");
+    return o;
+  }
   if (o.mission) {
     if (!goal_only.empty()) return fail(goal_only.front() + " cannot be used with --mission");
     if (!have_target) return fail("--target is required with --mission");

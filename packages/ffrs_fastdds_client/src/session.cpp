@@ -62,7 +62,8 @@ fdds::Topic* Session::topic(const std::string& name, fdds::TopicDataType* type) 
   return participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
 }
 
-fdds::DataWriter* Session::writer(fdds::Topic* topic, bool transient_local, int depth) {
+fdds::DataWriter* Session::writer(fdds::Topic* topic, bool transient_local, int depth,
+                                  bool default_heartbeat) {
   if (topic == nullptr) return nullptr;
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -70,7 +71,8 @@ fdds::DataWriter* Session::writer(fdds::Topic* topic, bool transient_local, int 
       transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = depth;
-  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
+  if (!default_heartbeat)
+    q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
   return publisher_->create_datawriter(topic, q);
 }
 

@@ -54,8 +54,10 @@ class Session {
   fdds::Topic* topic(const std::string& name, fdds::TopicDataType* type);
 
   /// @brief RELIABLE writer, KEEP_LAST `depth`, TRANSIENT_LOCAL or VOLATILE; heartbeat every
-  /// 100 ms so late joiners (also Cyclone DDS ones) get the history quickly.
-  fdds::DataWriter* writer(fdds::Topic* topic, bool transient_local, int depth);
+  /// 100 ms so late joiners (also Cyclone DDS ones) get the history quickly, or with
+  /// `default_heartbeat` Fast DDS's own period (3 s, as a ROS 2 map_server writes).
+  fdds::DataWriter* writer(fdds::Topic* topic, bool transient_local, int depth,
+                           bool default_heartbeat = false);
 
   /// @brief RELIABLE reader, KEEP_LAST `depth`, TRANSIENT_LOCAL or VOLATILE.
   fdds::DataReader* reader(fdds::Topic* topic, bool transient_local, int depth);

@@ -36,6 +36,7 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
                                                  {"identity", text(&cfg->security.identity)}};
   const std::map<std::string, Setter> dds_f{{"domain_id", number(&cfg->domain_id)},
                                             {"topic_prefix", text(&cfg->topic_prefix)},
+                                            {"map_wait", number(&cfg->map_wait)},
                                             {"security", section(&security_f)}};
   const std::map<std::string, Setter> topic_f{{"mission", text(&t.mission)},
                                               {"mission_status", text(&t.mission_status)},
@@ -84,6 +85,10 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
   }
   if (cfg->domain_id < 0 || cfg->domain_id > 232) {
     *error = "key 'dds.domain_id': must be in [0, 232]";
+    return false;
+  }
+  if (!(cfg->map_wait >= 0 && cfg->map_wait <= 600)) {
+    *error = "key 'dds.map_wait': must be in [0, 600] s";
     return false;
   }
   if (!dds::validate_security_config(cfg->security, "dds.security", error)) return false;
@@ -355,7 +360,7 @@ int CoordinatorNode::run() {
   std::fprintf(stderr, "ffrs_coordinator: domain %d, missions on rt/%s%s\n", cfg_.domain_id,
                cfg_.topic_prefix.c_str(), cfg_.topics.mission.c_str());
   while (true) {
-    const dds_return_t n = dds_waitset_wait(waitset_, nullptr, 0, DDS_INFINITY);
+    const dds_return_t n = dds_waitset_wait(waitset_, nullptr, 0, held_wait());
     if (n < 0) return 1;
     bool stop = false;
     dds_read_guardcondition(guard_, &stop);
@@ -403,12 +408,44 @@ void CoordinatorNode::take_inputs() {
     missions.back().second.target.header.frame_id = nullptr;
     missions.back().second.water_source.header.frame_id = nullptr;
   });
+  if (held_ && !missions.empty()) {
+    publish_status(held_->id, MissionState::kSuperseded, "superseded by a newer mission");
+    held_.reset();
+  }
   for (std::size_t k = 0; k + 1 < missions.size(); ++k)
     publish_status(missions[k].first, MissionState::kSuperseded, "superseded by a newer mission");
+  if (!missions.empty() && !ready() && cfg_.map_wait > 0) {
+    // Held until the map and both poses are in, or map_wait has passed.
+    auto msg = std::make_shared<ffrs_msgs_msg_dds__Mission_>(missions.back().second);
+    held_ = HeldMission{ids.back(), msg, std::chrono::steady_clock::now()};
+    std::fprintf(
+        stderr, "ffrs_coordinator: [%s] held for up to %.1f s: waiting for %s\n",
+        ids.back().c_str(), cfg_.map_wait,
+        !map_ ? "the map" : (!shooter_pose_ ? "the shooter's pose" : "the hose robot's pose"));
+    return;
+  }
   if (!missions.empty()) {
     missions.back().second.mission_id = ids.back().data();
     handle_mission(&missions.back().second);
+    return;
   }
+  if (held_ && (ready() || held_wait() == 0)) {
+    const HeldMission h = std::move(*held_);
+    held_.reset();
+    auto* m = static_cast<ffrs_msgs_msg_dds__Mission_*>(h.msg.get());
+    m->mission_id = const_cast<char*>(h.id.c_str());
+    handle_mission(m);
+  }
+}
+
+dds_duration_t CoordinatorNode::held_wait() const {
+  if (!held_) return DDS_INFINITY;
+  const auto end =
+      held_->received + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(cfg_.map_wait));
+  const auto left = end - std::chrono::steady_clock::now();
+  if (left <= std::chrono::steady_clock::duration::zero()) return 0;
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
 }
 
 bool CoordinatorNode::newer_mission_waiting() {
@@ -448,14 +485,18 @@ void CoordinatorNode::handle_mission(const void* msg) {
   }
   current_mission_.clear();
   publish_status(id, MissionState::kAccepted, "");
+  char within[48];
+  std::snprintf(within, sizeof within, " (waited %.1f s)", cfg_.map_wait);
   if (!map_ || !planner_) {
-    publish_status(id, MissionState::kRejected, "no map received yet");
+    publish_status(
+        id, MissionState::kRejected,
+        "no map received yet on " + dds::ros_topic(cfg_.topic_prefix, cfg_.topics.map) + within);
     return;
   }
   if (!shooter_pose_ || !hose_pose_) {
     publish_status(id, MissionState::kRejected,
                    std::string("no pose received yet for the ") +
-                       (!shooter_pose_ ? "water-shooting robot" : "hose-extension robot"));
+                       (!shooter_pose_ ? "water-shooting robot" : "hose-extension robot") + within);
     return;
   }
   std::string err;

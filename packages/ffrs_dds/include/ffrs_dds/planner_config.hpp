@@ -22,6 +22,10 @@ struct PlannerNodeConfig {
   int domain_id = 0;
   std::string topic_prefix;  ///< inserted after "rt/" in every topic name
   SecurityConfig security;   ///< dds.security {keystore, identity}; empty: unsecured
+  /// [s] dds.map_wait: a request that arrives before the first map is held this long (the map
+  /// publisher may still be in discovery: Fast DDS acknowledges a late reader after its 3 s
+  /// heartbeat period), then answered no_map. 0 answers no_map at once.
+  double map_wait = 5.0;
   struct Topics {
     std::string map = "map";
     std::string goal = "goal_pose";

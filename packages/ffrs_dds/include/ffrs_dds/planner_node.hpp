@@ -8,10 +8,13 @@
  * answered "superseded", the one being planned is cancelled); a map update cancels the plan in
  * flight, which is then planned again on the new map. Every request gets a status; bad input
  * gets a status with the reason, and the component keeps serving. Only paths that passed the
- * core's validation are published.
+ * core's validation are published. A request that arrives before the first map is held for
+ * `map_wait` seconds (discovery of the map publisher may still be under way), then answered
+ * no_map; the map's acceptance is itself a status (request id "map", status accepted).
  */
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -63,12 +66,17 @@ class PlannerNode {
     Pose2D start{}, goal{};
     std::string smoother;
     double time_budget = 0.0;
+    std::chrono::steady_clock::time_point received;  ///< when the component took it
   };
   void take_maps();
   void take_poses();
   void take_goals();
   void take_requests();
   void serve_pending();
+  /// Without a map: answers the requests held longer than map_wait with no_map (and the
+  /// superseded ones), keeps the rest. Returns the wait until the next one expires [ns], or
+  /// DDS_INFINITY when none is held.
+  dds_duration_t hold_without_map();
   void plan_one(const Request& rq);
   bool cancel_requested(const std::string& robot);
   void publish_status(const std::string& id, const std::string& robot, StatusCode code,

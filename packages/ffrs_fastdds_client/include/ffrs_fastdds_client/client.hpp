@@ -37,6 +37,7 @@ struct MissionOptions {
 /// @brief Command-line options.
 struct ClientOptions {
   bool mission = false;        ///< --mission: mission mode (fleet coordinator)
+  double map_server_s = 0.0;   ///< --map-server S: only publish --map for S seconds [s]
   MissionOptions m;            ///< mission-mode options
   std::string map_yaml;        ///< --map: map_server YAML file (optional in mission mode)
   ffrs::Pose2D start;          ///< --start x,y,yaw_deg (yaw stored in rad)
@@ -79,5 +80,13 @@ int run_client(const ClientOptions& options, std::ostream& out, std::ostream& er
  * 2 usage / set-up / output error, 3 no coordinator or no final status within the timeout
  */
 int run_mission(const ClientOptions& options, std::ostream& out, std::ostream& err);
+
+/**
+ * @brief Map-server mode (--map-server S): publishes the --map file on rt/<P>map (reliable,
+ * transient local, depth 1, Fast DDS's default heartbeat period) as a ROS 2 map_server does,
+ * keeps the writer for S seconds [s] and prints how many readers it matched.
+ * @return kExitOk, or kExitUsage when the map cannot be loaded or DDS cannot be set up
+ */
+int run_map_server(const ClientOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace ffrs::fastdds_client

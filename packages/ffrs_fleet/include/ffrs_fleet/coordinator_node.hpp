@@ -20,6 +20,7 @@
  */
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -37,6 +38,9 @@ struct CoordinatorConfig {
   int domain_id = 0;
   std::string topic_prefix;
   dds::SecurityConfig security;  ///< dds.security {keystore, identity}; empty: unsecured
+  /// [s] dds.map_wait: a mission that arrives before the map or a robot's pose is held this
+  /// long (discovery may still be under way), then rejected with the reason.
+  double map_wait = 5.0;
   std::string frame_id = "map";
   struct Topics {
     std::string mission = "ffrs/mission";
@@ -100,6 +104,9 @@ class CoordinatorNode {
   void save_state();
   void restore_state();
   bool newer_mission_waiting();
+  bool ready() const { return map_ && planner_ && shooter_pose_ && hose_pose_; }
+  /// Wait until the held mission expires [ns]; DDS_INFINITY when none is held.
+  dds_duration_t held_wait() const;
 
   CoordinatorConfig cfg_;
   dds::Participant participant_;
@@ -111,6 +118,13 @@ class CoordinatorNode {
   std::optional<Pose2D> shooter_pose_, hose_pose_;
   std::string current_mission_;
   std::optional<PublishedPlan> published_;  ///< the plan set on the writers now
+  /// A mission that arrived before the map or the poses (its strings, but for the id, cleared).
+  struct HeldMission {
+    std::string id;
+    std::shared_ptr<void> msg;  ///< ffrs_msgs_msg_dds__Mission_
+    std::chrono::steady_clock::time_point received;
+  };
+  std::optional<HeldMission> held_;
 };
 
 }  // namespace ffrs::fleet

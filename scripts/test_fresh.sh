@@ -40,7 +40,7 @@ mkdir -p "$WORK"
   exit 1
 }
 # A container of the bare base image: nothing installed but Debian's minbase.
-"$CS" podman run -d --name "$NAME" --network host --ulimit nofile=20000:20000 \
+"$CS" podman run -d --name "$NAME" --network host \
   localhost/bookworm-base sleep infinity >/dev/null
 # The repository's files as a clone has them (tracked, plus new files not yet ignored).
 git ls-files -z --cached --others --exclude-standard |

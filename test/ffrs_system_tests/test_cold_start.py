@@ -153,7 +153,8 @@ def main():
         log = open(os.path.join(a.work, "coordinator.log")).read()
         check(m.returncode == 0 and "state: planned" in out,
               "a mission sent before the map is held and planned")
-        check("[cold-1] held for up to" in log, "the coordinator logged that it held the mission")
+        check("[cold-1] accepted: held for up to" in log,
+              "the coordinator answered accepted and held the mission")
     finally:
         procs.stop_all()
     print(f"{len(FAILURES)} failure(s)")

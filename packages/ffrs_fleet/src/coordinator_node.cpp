@@ -408,20 +408,28 @@ void CoordinatorNode::take_inputs() {
     missions.back().second.target.header.frame_id = nullptr;
     missions.back().second.water_source.header.frame_id = nullptr;
   });
-  if (held_ && !missions.empty()) {
+  // A copy of the same mission (a client writing it again) supersedes nothing.
+  if (held_ && !missions.empty() && held_->id != ids.back()) {
     publish_status(held_->id, MissionState::kSuperseded, "superseded by a newer mission");
     held_.reset();
   }
   for (std::size_t k = 0; k + 1 < missions.size(); ++k)
-    publish_status(missions[k].first, MissionState::kSuperseded, "superseded by a newer mission");
+    if (missions[k].first != ids.back())
+      publish_status(missions[k].first, MissionState::kSuperseded, "superseded by a newer mission");
   if (!missions.empty() && !ready() && cfg_.map_wait > 0) {
-    // Held until the map and both poses are in, or map_wait has passed.
+    // Held until the map and both poses are in, or map_wait has passed (counted from the
+    // first copy of the mission).
     auto msg = std::make_shared<ffrs_msgs_msg_dds__Mission_>(missions.back().second);
-    held_ = HeldMission{ids.back(), msg, std::chrono::steady_clock::now()};
-    std::fprintf(
-        stderr, "ffrs_coordinator: [%s] held for up to %.1f s: waiting for %s\n",
-        ids.back().c_str(), cfg_.map_wait,
-        !map_ ? "the map" : (!shooter_pose_ ? "the shooter's pose" : "the hose robot's pose"));
+    const bool again = held_ && held_->id == ids.back();
+    const auto received = again ? held_->received : std::chrono::steady_clock::now();
+    held_ = HeldMission{ids.back(), msg, received};
+    if (!again) {
+      char why[160];
+      std::snprintf(
+          why, sizeof why, "held for up to %.1f s: waiting for %s", cfg_.map_wait,
+          !map_ ? "the map" : (!shooter_pose_ ? "the shooter's pose" : "the hose robot's pose"));
+      publish_status(ids.back(), MissionState::kAccepted, why);
+    }
     return;
   }
   if (!missions.empty()) {

@@ -11,7 +11,7 @@
 #   2. scripts/test.sh (FFRS_FRESH_TESTS=0 skips it): the whole test suite on that machine.
 # Logs and the demo's output are copied to FFRS_FRESH_WORK (default out/test_fresh).
 # Exits 0 when every check passes, 1 otherwise.
-# Environment: FFRS_FRESH_DOMAIN (the demo's DDS domain, default 77), FFRS_CONTAINER_STATE
+# Environment: FFRS_FRESH_HEAD=1 (copy the committed tree, not the work tree), FFRS_FRESH_DOMAIN (the demo's DDS domain, default 77), FFRS_CONTAINER_STATE
 #   (scripts/containers.sh), FFRS_JOBS (compile jobs, default 2).
 set -euo pipefail
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -42,10 +42,14 @@ mkdir -p "$WORK"
 # A container of the bare base image: nothing installed but Debian's minbase.
 "$CS" podman run -d --name "$NAME" --network host \
   localhost/bookworm-base sleep infinity >/dev/null
-# The repository's files as a clone has them (tracked, plus new files not yet ignored).
-git ls-files -z --cached --others --exclude-standard |
-  tar --null -T - --ignore-failed-read -c 2>/dev/null |
-  "$CS" podman exec -i "$NAME" sh -c 'mkdir -p /src && tar -C /src -x'
+# The repository's files as a clone has them: the committed tree with FFRS_FRESH_HEAD=1,
+# otherwise the work tree's tracked files plus new files not yet ignored.
+if [ "${FFRS_FRESH_HEAD:-0}" = 1 ]; then
+  git archive --format=tar HEAD
+else
+  git ls-files -z --cached --others --exclude-standard |
+    tar --null -T - --ignore-failed-read -c 2>/dev/null
+fi | "$CS" podman exec -i "$NAME" sh -c 'mkdir -p /src && tar -C /src -x'
 log "container $NAME: $("$CS" podman exec "$NAME" sh -c 'ls /src | wc -l') entries in /src, \
 $("$CS" podman exec "$NAME" sh -c 'dpkg-query -W | wc -l') packages installed"
 

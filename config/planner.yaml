@@ -43,14 +43,20 @@ planner:
     heading_bins: 72
     step: 1.6             # [m] primitive length
     curvature_steps: 2
+    clearance: 1.0        # [m] desired footprint clearance, a soft cost (0: off)
+    clearance_soft: 0.5   # [m] the cost starts this far above the desired clearance
+    clearance_weight: 8.0 # extra cost per metre at zero clearance, times the length
+    clearance_end_zone: 4.0  # [m] not charged this close to the start and goal
   smoother:
-    mode: proposed        # proposed | original
+    mode: proposed        # proposed | original (as the open-source smoother ships) | original_wk1
     w_obstacle: 0.1
     w_curvature: 1.0
-    w_smoothness: 0.1
-    d_max: 2.0            # [m]
+    w_smoothness: 0.5
+    d_max: 2.5            # [m] obstacle term range of a path point (rear axle)
     max_iterations: 100
     x_sat: 3.0
+    direction_length: 10.0  # [m] Sobolev smoothing of the search direction (0: none)
+    kbar_tolerance: 0.005   # [1/m] rise of the average curvature (eq. 11) that stops it
 qos:                      # per topic: reliability (reliable | best_effort),
                           # durability (volatile | transient_local), depth (KEEP_LAST)
   map: {reliability: reliable, durability: transient_local, depth: 1}

@@ -12,7 +12,7 @@ RUN apt-get update \
       build-essential cmake python3 colcon python3-colcon-cmake \
       python3-colcon-recursive-crawl python3-colcon-metadata \
       python3-colcon-parallel-executor python3-colcon-package-selection \
-      libyaml-cpp-dev libcli11-dev cyclonedds-dev cyclonedds-tools \
+      libyaml-cpp-dev libcli11-dev libeigen3-dev cyclonedds-dev cyclonedds-tools \
       libfastrtps-dev libfastcdr-dev fastddsgen \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src

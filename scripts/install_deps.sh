@@ -11,7 +11,7 @@ PKGS=(
   python3-colcon-metadata python3-colcon-parallel-executor python3-colcon-package-selection
   python3-colcon-output python3-colcon-bash python3-colcon-library-path
   python3-colcon-package-information python3-colcon-devtools
-  libyaml-cpp-dev libcli11-dev googletest libgtest-dev
+  libyaml-cpp-dev libcli11-dev libeigen3-dev googletest libgtest-dev
   cyclonedds-dev cyclonedds-tools libfastrtps-dev libfastcdr-dev fastddsgen
   librsvg2-bin   # PNG pictures (rsvg-convert); SVG is always written
   openssl        # the DDS Security keystores of the tests (scripts/make_keystore.sh)

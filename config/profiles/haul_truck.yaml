@@ -13,6 +13,7 @@ planner:
   search:
     step: 2.4             # [m] longer primitives for the larger radius
     time_budget: 1.5      # [s]
+    clearance: 2.0        # [m] desired footprint clearance (soft cost): a 40 t truck keeps more
   smoother:
     mode: proposed
-    d_max: 3.0            # [m] obstacle term reach
+    d_max: 4.0            # [m] obstacle term reach: half width + clearance + half a cell

@@ -14,6 +14,7 @@ planner:
   search:
     step: 1.6             # [m]
     time_budget: 1.5      # [s]
+    clearance: 1.0        # [m] desired footprint clearance (soft cost)
   smoother:
     mode: proposed
-    d_max: 2.0            # [m]
+    d_max: 2.5            # [m] half width + clearance + half a cell

@@ -14,6 +14,7 @@ add_library(ffrs_core_warnings INTERFACE)
 target_compile_options(ffrs_core_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 add_library(ffrs_core
+  src/clearance_cost.cpp
   src/collision_checker.cpp
   src/distance_field.cpp
   src/dubins.cpp
@@ -33,7 +34,10 @@ set_target_properties(ffrs_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(ffrs_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ffrs_core PRIVATE $<BUILD_INTERFACE:ffrs_core_warnings>)
+# Eigen (header-only) is used inside the smoother's implementation only.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+target_link_libraries(ffrs_core PRIVATE $<BUILD_INTERFACE:ffrs_core_warnings>
+  $<BUILD_INTERFACE:Eigen3::Eigen>)
 
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS ffrs_core EXPORT ffrs_coreTargets
@@ -57,6 +61,7 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_executable(ffrs_core_tests
+    test/test_clearance.cpp
     test/test_collision.cpp
     test/test_dubins.cpp
     test/test_hybrid_astar.cpp

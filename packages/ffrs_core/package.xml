@@ -6,6 +6,7 @@
   <description>ffrs planning core: occupancy grid, footprint collision checking, Dubins curves, forward-only hybrid-state A*, the enhanced CG smoother of the reference paper, validation and metrics. Plain C++, no DDS, no YAML.</description>
   <maintainer email="maintainers@ffrs.invalid">ffrs maintainers</maintainer>
   <license>Apache-2.0</license>
+  <build_depend>eigen</build_depend>
   <buildtool_depend>cmake</buildtool_depend>
   <test_depend>gtest</test_depend>
   <export>

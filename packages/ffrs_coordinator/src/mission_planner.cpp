@@ -493,7 +493,6 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
     std::string first_fail, hose_fail;
     int planned = 0, best_i = -1, hose_failures = 0;
     double best_ms = 0.0;  // planning time of the best rollback
-    double best_len = std::numeric_limits<double>::infinity();  // rollback length of the best
     const double radius = 1.0 / rkappa;
     std::vector<char> tried(static_cast<std::size_t>(nh), 0);
     Path first_path;  // first path that reached the source, for its approach direction
@@ -506,15 +505,19 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
         if (first_fail.empty()) first_fail = "time budget exhausted";
         return;
       }
-      // The obstacle-free Dubins length bounds the rollback from below (1 m for sampling).
-      if (prune && std::isfinite(best_len) &&
-          checker_dubins_length(start, g, radius) > best_len + 1.0)
+      // The obstacle-free Dubins length bounds the rollback from below (1 m for sampling), and
+      // the hose covers the rollback but for at most max_drag of dragged track: a candidate
+      // whose bound exceeds the best hose by more than that cannot lay a shorter hose.
+      if (prune && rb.ok &&
+          checker_dubins_length(start, g, radius) - cf.hose.max_drag > rb.hose.length + 1.0)
         return;
       // Once a rollback fits, a further candidate only improves it: a few times the time the
       // best one took is enough (hard candidates are rarely much shorter).
+      // The exhaustive search (a reference) gives every candidate the full budget.
       const double per_plan =
-          rb.ok ? std::min(cf.rollback_time_budget, std::max(0.05, 4e-3 * best_ms))
-                : cf.rollback_time_budget;
+          rb.ok && !cf.source_heading_exhaustive
+              ? std::min(cf.rollback_time_budget, std::max(0.05, 4e-3 * best_ms))
+              : cf.rollback_time_budget;
       PlanResult r = planner.plan(start, g, cancel, budget(per_plan));
       ++tm.core_plans;
       if (r.status != PlanStatus::kOk) {
@@ -547,7 +550,6 @@ MissionPlan MissionPlanner::plan(const MissionRequest& req, const CancelFn& canc
         rb.path = std::move(r.path);
         rb.hose = std::move(h);
         rb.goal = g;
-        best_len = path_length(rb.path);
         best_i = i;
         best_ms = r.total_ms;
       }

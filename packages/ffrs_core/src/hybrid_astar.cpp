@@ -174,6 +174,8 @@ struct HybridAStar::Impl {
   bool reach_closed = false;  // the backward search exhausted the goal's reachable bins
   int bins_x, bins_y;
   double origin_x, origin_y;
+  ClearanceCost ccost;
+  Point2 zone_a{}, zone_b{};  // start and goal positions of the current search (no charge)
 
   Impl(std::shared_ptr<const MapContext> m, std::shared_ptr<const CollisionChecker> c,
        const SearchParams& params, double k, double cs, std::shared_ptr<ObstacleHeuristic> hh)
@@ -184,7 +186,10 @@ struct HybridAStar::Impl {
         radius(1.0 / k),
         check_step(cs),
         heur(std::move(hh)),
-        h2d(*heur) {
+        h2d(*heur),
+        ccost(map, checker->footprint(),
+              params.clearance > 0 ? params.clearance + params.clearance_soft : 0.0,
+              params.clearance_weight) {
     p.heading_bins = std::max(8, p.heading_bins);
     p.curvature_steps = std::max(1, p.curvature_steps);
     p.xy_resolution = std::max(1e-3, p.xy_resolution);
@@ -366,24 +371,32 @@ struct HybridAStar::Impl {
     const std::size_t m = segs.size();
     if (m < 3) return segs;
     std::vector<Pose2D> pose(m + 1);
-    std::vector<double> at(m + 1, 0.0);  // arc length at each boundary [m]
+    // Cost (arc length plus clearance cost) up to each boundary [m].
+    std::vector<double> at(m + 1, 0.0);
     pose[0] = start;
     for (std::size_t k = 0; k < m; ++k) {
       pose[k + 1] = propagate(pose[k], segs[k].kappa, segs[k].length);
-      at[k + 1] = at[k] + segs[k].length;
+      at[k + 1] =
+          at[k] + segs[k].length + chain_penalty(pose[k], std::array<ArcSegment, 1>{segs[k]});
     }
-    // The first free candidate between a and b shorter than `limit` [m], or nullptr.
+    // The first free candidate between a and b cheaper than `limit` [m], or nullptr. A
+    // candidate's cost includes its clearance cost, so a shortcut never trades clearance for
+    // length beyond what the search's cost allows.
     std::array<DubinsPath, 6> cand{};
+    auto cost_of = [&](const Pose2D& a, const DubinsPath& d) {
+      return d.length() + chain_penalty(a, d.segments());
+    };
     auto join = [&](const Pose2D& a, const Pose2D& b, double limit) -> const DubinsPath* {
       if (p.shortcut_gentle_factor > 1.0) {
         cand[0] = dubins_shortest(a, b, p.shortcut_gentle_factor * radius);
-        if (cand[0].valid && cand[0].length() < limit) {
+        if (cand[0].valid && cand[0].length() < limit && cost_of(a, cand[0]) < limit) {
           ++*checks;
           if (chain_free(a, cand[0].segments())) return &cand[0];
         }
       }
       const int n = dubins_all(a, b, radius, &cand);
       for (int k = 0; k < n && cand[k].length() < limit && *checks < p.shortcut_checks; ++k) {
+        if (cost_of(a, cand[k]) >= limit) continue;
         ++*checks;
         if (chain_free(a, cand[k].segments())) return &cand[k];
       }
@@ -407,6 +420,35 @@ struct HybridAStar::Impl {
       i = next;
     }
     return out;
+  }
+
+  // Clearance cost per metre at a pose (0 inside the end zones or with the cost off).
+  double pen(double x, double y, double c, double s) const {
+    if (!ccost.enabled()) return 0.0;
+    const double z2 = p.clearance_end_zone * p.clearance_end_zone;
+    const double ax = x - zone_a.x, ay = y - zone_a.y, bx = x - zone_b.x, by = y - zone_b.y;
+    if (ax * ax + ay * ay < z2 || bx * bx + by * by < z2) return 0.0;
+    return ccost.penalty(x, y, c, s);
+  }
+
+  // Clearance cost of a segment chain from `from` (sub-steps of at most 0.5 m, each charged at
+  // its midpoint) [m of extra length].
+  template <class Segs>
+  double chain_penalty(const Pose2D& from, const Segs& segs) const {
+    if (!ccost.enabled()) return 0.0;
+    double total = 0.0;
+    Pose2D q = from;
+    for (const ArcSegment& sg : segs) {
+      if (sg.length <= 0) continue;
+      const int n = std::max(1, static_cast<int>(std::ceil(sg.length / 0.5)));
+      const double ds = sg.length / n;
+      for (int k = 0; k < n; ++k) {
+        const Pose2D m = propagate(q, sg.kappa, (k + 0.5) * ds);
+        total += ds * pen(m.x, m.y, std::cos(m.yaw), std::sin(m.yaw));
+      }
+      q = propagate(q, sg.kappa, sg.length);
+    }
+    return total;
   }
 
   double heuristic(double x, double y, double yaw, const Pose2D& goal) {
@@ -569,6 +611,8 @@ struct HybridAStar::Impl {
     open.clear();
     bins.clear();
     reach_closed = false;
+    zone_a = {start.x, start.y};
+    zone_b = {goal.x, goal.y};
     h2d.reset({goal.x, goal.y}, {start.x, start.y});
     if (!h2d.connected(start.x, start.y, goal.x, goal.y)) {
       res.status = SearchStatus::kNoPath;
@@ -592,11 +636,41 @@ struct HybridAStar::Impl {
     bool enclosure_checked = p.enclosure_check_after <= 0;
     double weight = p.heuristic_weight;
     int since_shot = 0;
+    // The cheapest collision-free analytic shot so far (its clearance cost included): the search
+    // ends with it once no open state promises a cheaper path, or when it runs out of states or
+    // budget.
+    struct Shot {
+      double cost = std::numeric_limits<double>::infinity();  // total path cost [m]
+      std::int32_t node = -1;
+      DubinsPath path;
+    } best;
+    std::size_t best_by = 0;  // expansion count at which the first shot in hand is kept
+    auto finish = [&](const Shot& sh) {
+      std::vector<ArcSegment> segs;
+      for (std::int32_t n = sh.node; nodes[n].parent >= 0; n = nodes[n].parent)
+        segs.push_back({nodes[n].kappa, nodes[n].length});
+      std::reverse(segs.begin(), segs.end());
+      for (const ArcSegment& sg : sh.path.segments())
+        if (sg.length > 1e-9) segs.push_back(sg);
+      res.segments = p.shortcut ? shortcut(start, std::move(segs)) : std::move(segs);
+      res.length = total_length(res.segments);
+      res.status = SearchStatus::kOk;
+      res.reason.clear();
+      res.heuristic_cells = h2d.settled();
+      return res;
+    };
 
     while (!open.empty()) {
       std::pop_heap(open.begin(), open.end());
       const OpenItem item = open.back();
       open.pop_back();
+      // The shot in hand is kept once no open state's lower bound (g + h, unweighted: a
+      // weighted bound would let a shot keep up to (weight - 1) h of avoidable clearance cost)
+      // promises less, or once the search has spent as many expansions again (at least
+      // shot_patience) looking for a cheaper one: where the clearance cost cannot be avoided,
+      // the heuristic does not know it, and proving the shot the cheapest would flood the map.
+      if (best.node >= 0 && (best.cost <= nodes[item.node].g + item.h || res.expansions >= best_by))
+        return finish(best);
       Node& cur = nodes[item.node];
       if (cur.closed || bins.find(cur.bin) != item.node) continue;
       cur.closed = true;
@@ -683,25 +757,25 @@ struct HybridAStar::Impl {
       if (++since_shot >= interval) {
         since_shot = 0;
         std::array<DubinsPath, 6> shots{};
-        const int ns = dubins_all({cur.x, cur.y, cur.yaw}, goal, radius, &shots);
+        const Pose2D from{cur.x, cur.y, cur.yaw};
+        const int ns = dubins_all(from, goal, radius, &shots);
         for (int k = 0; k < std::min(ns, 3); ++k) {
           if (shots[k].length() > 1.5 * shots[0].length() + 2.0) break;
+          if (cur.g + shots[k].length() >= best.cost) continue;
           ++res.dubins_shots;
-          if (chain_free({cur.x, cur.y, cur.yaw}, shots[k].segments())) {
-            // Reconstruct.
-            std::vector<ArcSegment> segs;
-            for (std::int32_t n = item.node; nodes[n].parent >= 0; n = nodes[n].parent)
-              segs.push_back({nodes[n].kappa, nodes[n].length});
-            std::reverse(segs.begin(), segs.end());
-            for (const ArcSegment& s : shots[k].segments())
-              if (s.length > 1e-9) segs.push_back(s);
-            res.segments = p.shortcut ? shortcut(start, std::move(segs)) : std::move(segs);
-            res.length = total_length(res.segments);
-            res.status = SearchStatus::kOk;
-            res.heuristic_cells = h2d.settled();
-            return res;
+          if (!chain_free(from, shots[k].segments())) continue;
+          const double cost = cur.g + shots[k].length() + chain_penalty(from, shots[k].segments());
+          if (cost < best.cost) {
+            if (best.node < 0)
+              best_by = res.expansions +
+                        std::max(res.expansions, static_cast<std::size_t>(p.shot_patience));
+            best.cost = cost;
+            best.node = item.node;
+            best.path = shots[k];
           }
         }
+        // Nothing open can be cheaper than a shot that costs no more than this state promised.
+        if (best.node >= 0 && best.cost <= cur.g + item.h) return finish(best);
       }
 
       const Node base = cur;  // copy: the loop below appends to nodes
@@ -722,6 +796,17 @@ struct HybridAStar::Impl {
           const Node& e = nodes[existing];
           if (e.closed || e.g <= g) continue;
         }
+        if (ccost.enabled()) {
+          // Clearance cost at the primitive's middle and end poses.
+          const auto& mid = pr.samples[(pr.samples.size() - 1) / 2];
+          const double mx = base.x + c * mid.dx - s * mid.dy;
+          const double my = base.y + s * mid.dx + c * mid.dy;
+          const double mc = c * mid.cos_dyaw - s * mid.sin_dyaw;
+          const double ms = s * mid.cos_dyaw + c * mid.sin_dyaw;
+          g +=
+              0.5 * pr.length * (pen(mx, my, mc, ms) + pen(nx, ny, std::cos(nyaw), std::sin(nyaw)));
+          if (existing >= 0 && nodes[existing].g <= g) continue;
+        }
         if (!all_free && !primitive_free(base.x, base.y, base.yaw, pr)) continue;
         const double h = heuristic(nx, ny, nyaw, goal);
         if (!std::isfinite(h)) continue;
@@ -732,6 +817,9 @@ struct HybridAStar::Impl {
         std::push_heap(open.begin(), open.end());
       }
     }
+    // Out of states or budget with a collision-free shot in hand: that path (its cost is only
+    // not proven the lowest). A cancelled search returns nothing.
+    if (best.node >= 0 && res.status != SearchStatus::kCancelled) return finish(best);
     if (res.status == SearchStatus::kNoPath && res.reason.empty() && reach_closed)
       res.reason = "at the search margin the goal pose can only be reached from about " +
                    std::to_string(res.backward_bins) +

@@ -34,7 +34,36 @@ ObstacleHeuristic::ObstacleHeuristic(std::shared_ptr<const MapContext> map, doub
   closed_.assign(n, 0);
 }
 
+void ObstacleHeuristic::set_clearance_cost(double desired, double weight, double lateral,
+                                           double end_zone) {
+  penalty_.clear();
+  end_zone_ = end_zone;
+  if (!(desired > 0 && weight > 0)) return;
+  const GridMap& g = map_->grid;
+  penalty_.assign(static_cast<std::size_t>(w_) * h_, std::numeric_limits<float>::infinity());
+  for (int j = 0; j < g.height(); ++j)
+    for (int i = 0; i < g.width(); ++i) {
+      const double c = std::max(0.0, map_->distance.distance(i, j) - lateral);
+      const double r = c < desired ? (desired - c) / desired : 0.0;
+      float& b = penalty_[static_cast<std::size_t>(j / f_) * w_ + i / f_];
+      b = std::min(b, static_cast<float>(weight * r * r));  // a block: its best cell
+    }
+}
+
+float ObstacleHeuristic::cell_penalty(int idx) const {
+  if (penalty_.empty()) return 0.0f;
+  const double x = map_->grid.origin().x + (idx % w_ + 0.5) * res_;
+  const double y = map_->grid.origin().y + (idx / w_ + 0.5) * res_;
+  const double z2 = end_zone_ * end_zone_;
+  if ((x - zone_a_.x) * (x - zone_a_.x) + (y - zone_a_.y) * (y - zone_a_.y) < z2 ||
+      (x - zone_b_.x) * (x - zone_b_.x) + (y - zone_b_.y) * (y - zone_b_.y) < z2)
+    return 0.0f;
+  return penalty_[idx];
+}
+
 void ObstacleHeuristic::reset(Point2 goal, Point2 start) {
+  zone_a_ = start;
+  zone_b_ = goal;
   ++gen_;
   if (gen_ == 0) {  // wrapped: invalidate everything once every 2^32 goals
     std::fill(stamp_.begin(), stamp_.end(), 0);
@@ -71,13 +100,16 @@ double ObstacleHeuristic::settle(int target) {
     ++settled_;
     const int i = idx % w_, j = idx / w_;
     const float gi = g_[idx];
+    const float pi = cell_penalty(idx);
     for (int k = 0; k < 8; ++k) {
       const int ni = i + kDi[k], nj = j + kDj[k];
       if (ni < 0 || nj < 0 || ni >= w_ || nj >= h_) continue;
       const int nidx = nj * w_ + ni;
       if (!traversable(nidx)) continue;
       if (k >= 4 && (!traversable(j * w_ + ni) || !traversable(nj * w_ + i))) continue;
-      const float ng = gi + static_cast<float>(k < 4 ? res_ : kSqrt2 * res_);
+      float step = static_cast<float>(k < 4 ? res_ : kSqrt2 * res_);
+      if (!penalty_.empty()) step *= 1.0f + 0.5f * (pi + cell_penalty(nidx));
+      const float ng = gi + step;
       if (stamp_[nidx] != gen_) {
         stamp_[nidx] = gen_;
         closed_[nidx] = 0;

@@ -271,6 +271,49 @@ double checker_dubins_length(const Pose2D& start, const Pose2D& goal, double rad
   return p.valid ? p.length() : kNaN;
 }
 
+double path_clearance(const GridMap& map, const Footprint& footprint, const Path& path,
+                      double* first_short_at) {
+  // The poses of the metric: every <= 0.1 m along each segment, with its heading, between 5 m
+  // of arc length from the start and 5 m before the end.
+  struct P {
+    double x, y, c, s, at;
+  };
+  if (first_short_at) *first_short_at = kNaN;
+  std::vector<P> poses;
+  double total = 0.0;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k)
+    total += std::hypot(path[k + 1].x - path[k].x, path[k + 1].y - path[k].y);
+  double at = 0.0;  // arc length at the start of segment k
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const double dx = path[k + 1].x - path[k].x, dy = path[k + 1].y - path[k].y;
+    const double len = std::hypot(dx, dy);
+    if (len > MetricLimits::kDegenerateSegment) {
+      const int n = std::max(1, static_cast<int>(std::ceil(len / kClearanceStep - 1e-9)));
+      for (int i = 0; i <= n; ++i) {
+        const double t = static_cast<double>(i) / n;
+        const double s = at + t * len;
+        if (s < kClearanceEndSkip || s > total - kClearanceEndSkip) continue;
+        poses.push_back({path[k].x + t * dx, path[k].y + t * dy, dx / len, dy / len, s});
+      }
+    }
+    at += len;
+  }
+  double best = 0.0;
+  for (const double m : kClearanceLadder) {
+    Footprint grown = footprint;
+    grown.length += 2.0 * m;
+    grown.width += 2.0 * m;
+    grown.rear_overhang += m;
+    for (const P& p : poses)
+      if (rectangle_collides(map, grown, p.x, p.y, p.c, p.s)) {
+        if (first_short_at) *first_short_at = p.at;
+        return best;
+      }
+    best = m;
+  }
+  return best;
+}
+
 PathEvaluation evaluate_path(const GridMap& map, const Footprint& footprint, double kappa_max,
                              const Path& path, const Pose2D& start, const Pose2D& goal) {
   validate_inputs(footprint, kappa_max, start, goal);
@@ -281,6 +324,8 @@ PathEvaluation evaluate_path(const GridMap& map, const Footprint& footprint, dou
   // --- well-formedness ---
   bool finite = true;
   for (const Pose2D& p : path) finite = finite && is_finite(p);
+  ev.clearance = kNaN;
+  ev.clearance_short_at = kNaN;
   if (n < 2 || !finite) {
     ev.malformed = true;
     ev.erroneous = true;
@@ -382,6 +427,8 @@ PathEvaluation evaluate_path(const GridMap& map, const Footprint& footprint, dou
   ev.dubins_length = checker_dubins_length(start, goal, 1.0 / kappa_max);
   ev.length_ratio = ev.dubins_length > 1e-9 ? ev.length / ev.dubins_length : kNaN;
 
+  ev.clearance_short_at = kNaN;
+  if (!ev.collision) ev.clearance = path_clearance(map, footprint, path, &ev.clearance_short_at);
   ev.erroneous = ev.erroneous_points > 0 || ev.collision || ev.reverse || ev.coarse || ev.pos_err;
   return ev;
 }
@@ -429,6 +476,11 @@ void RunAccumulator::add(const PathEvaluation* eval, double time_ms) {
     ++counts_.malformed_paths;
     return;
   }
+  if (!e.collision && std::isfinite(e.clearance)) {
+    clearance_.push_back(e.clearance);
+    if (e.clearance < 0.5) ++counts_.clearance_under_half;
+    if (clearance_target_ > 0 && e.clearance < clearance_target_) ++counts_.clearance_under_target;
+  }
   counts_.erroneous_points += static_cast<std::size_t>(e.erroneous_points);
   counts_.total_points += static_cast<std::size_t>(e.points);
   counts_.interior_points += static_cast<std::size_t>(e.interior_points);
@@ -457,6 +509,8 @@ RunSummary RunAccumulator::summary() const {
   s.path_length_m = compute_stats(path_length_);
   s.time_ms = compute_stats(time_all_);
   s.time_ms_successes = compute_stats(time_ok_);
+  s.clearance_m = compute_stats(clearance_);
+  s.clearance_target = clearance_target_;
   return s;
 }
 
@@ -508,6 +562,17 @@ std::string format_table1(const RunSummary& s, const std::string& label) {
       s.time_ms.n == 0 ? std::string("n/a")
                        : fmt("%.2f", s.time_ms.p50) + " / " + fmt("%.2f", s.time_ms.p90) + " / " +
                              fmt("%.2f", s.time_ms.p99) + " / " + fmt("%.2f", s.time_ms.max));
+  if (s.clearance_m.n > 0) {
+    row("clearance median / mean [m]",
+        fmt("%.2f", s.clearance_m.p50) + " / " + fmt("%.2f", s.clearance_m.mean));
+    row("paths with clearance < 0.5 m",
+        count_pct(s.clearance_under_half, pct(s.clearance_under_half, s.clearance_m.n),
+                  "collision-free"));
+    if (s.clearance_target > 0)
+      row("paths with clearance < " + fmt("%.2f", s.clearance_target) + " m (desired)",
+          count_pct(s.clearance_under_target, pct(s.clearance_under_target, s.clearance_m.n),
+                    "collision-free"));
+  }
   row("time of successes mean / p50 [ms]",
       s.time_ms_successes.n == 0
           ? std::string("n/a")
@@ -547,7 +612,11 @@ std::string summary_json(const RunSummary& s, const std::string& label) {
   key("length_ratio", json_stats(s.length_ratio));
   key("path_length_m", json_stats(s.path_length_m));
   key("time_ms", json_stats(s.time_ms));
-  key("time_ms_successes", json_stats(s.time_ms_successes), true);
+  key("time_ms_successes", json_stats(s.time_ms_successes));
+  key("clearance_m", json_stats(s.clearance_m));
+  key("clearance_under_half", num(s.clearance_under_half));
+  key("clearance_target", json_number(s.clearance_target));
+  key("clearance_under_target", num(s.clearance_under_target), true);
   return out + "}\n";
 }
 

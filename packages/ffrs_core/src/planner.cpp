@@ -91,6 +91,16 @@ bool validate(const PlannerParams& p, std::string* error) {
     return fail("search.backward_budget must be in [1, 1e7]");
   if (!(s.analytic_every >= 1e-3 && s.analytic_every <= 1e6))
     return fail("search.analytic_every must be in [1e-3, 1e6] m");
+  if (!(s.clearance >= 0 && s.clearance <= 20))
+    return fail("search.clearance must be in [0, 20] m");
+  if (!(s.clearance_soft >= 0 && s.clearance_soft <= 20))
+    return fail("search.clearance_soft must be in [0, 20] m");
+  if (!(s.clearance_weight >= 0 && s.clearance_weight <= 100))
+    return fail("search.clearance_weight must be in [0, 100]");
+  if (!(s.clearance_end_zone >= 0 && s.clearance_end_zone <= 100))
+    return fail("search.clearance_end_zone must be in [0, 100] m");
+  if (s.shot_patience < 0 || s.shot_patience > 10000000)
+    return fail("search.shot_patience must be in [0, 1e7]");
   if (s.max_expansions < 1) return fail("search.max_expansions must be positive");
   if (!(s.time_budget > 0 && s.time_budget <= 3600))
     return fail("search.time_budget must be in (0, 3600] s");
@@ -104,6 +114,10 @@ bool validate(const PlannerParams& p, std::string* error) {
   if (!(m.x_sat >= 0 && m.x_sat <= 1000)) return fail("smoother.x_sat must be in [0, 1000]");
   if (!(m.alpha > 0 && m.alpha <= 10)) return fail("smoother.alpha must be in (0, 10]");
   if (!(m.max_step > 0 && m.max_step <= 10)) return fail("smoother.max_step must be in (0, 10] m");
+  if (!(m.direction_length >= 0 && m.direction_length <= 100))
+    return fail("smoother.direction_length must be in [0, 100] m");
+  if (!(m.kbar_tolerance >= 0 && m.kbar_tolerance <= 1))
+    return fail("smoother.kbar_tolerance must be in [0, 1]");
   if (!(p.kappa_margin >= 0 && p.kappa_margin < 0.5))
     return fail("kappa_margin must be in [0, 0.5)");
   if (!(p.smoother_kappa_margin >= 0 && p.smoother_kappa_margin < 0.5))
@@ -167,6 +181,9 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
   // planner's largest allocation.
   auto heuristic =
       std::make_shared<ObstacleHeuristic>(map_, clearance, params_.search.heuristic_cell);
+  heuristic->set_clearance_cost(
+      params_.search.clearance > 0 ? params_.search.clearance + params_.search.clearance_soft : 0.0,
+      params_.search.clearance_weight, 0.5 * f.width, params_.search.clearance_end_zone);
   // The backward reachability's pruning is approximate (one representative pose per bin): the
   // last search of a request runs without it, so it is off here when no retry follows.
   SearchParams normal = params_.search;

@@ -1,5 +1,8 @@
 #include "ffrs_core/smoother.hpp"
 
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 
@@ -10,6 +13,10 @@ bool parse_smoother_mode(const std::string& s, SmootherMode* mode) {
     *mode = SmootherMode::kOriginal;
     return true;
   }
+  if (s == "original_wk1") {
+    *mode = SmootherMode::kOriginalWk1;
+    return true;
+  }
   if (s == "proposed") {
     *mode = SmootherMode::kProposed;
     return true;
@@ -18,7 +25,15 @@ bool parse_smoother_mode(const std::string& s, SmootherMode* mode) {
 }
 
 const char* to_string(SmootherMode mode) {
-  return mode == SmootherMode::kOriginal ? "original" : "proposed";
+  switch (mode) {
+    case SmootherMode::kOriginal:
+      return "original";
+    case SmootherMode::kOriginalWk1:
+      return "original_wk1";
+    case SmootherMode::kProposed:
+      return "proposed";
+  }
+  return "?";
 }
 
 const char* to_string(SmootherStop stop) {
@@ -117,7 +132,7 @@ void Smoother::gradient(const std::vector<Point2>& x, std::vector<Point2>* gout)
   const std::size_t n = x.size();
   std::vector<Point2>& g = *gout;
   g.assign(n, Point2{0, 0});
-  const bool published = p_.mode == SmootherMode::kOriginal;
+  const bool published = p_.mode != SmootherMode::kProposed;
   for (std::size_t i = 1; i + 1 < n; ++i) {
     // Obstacle term.
     if (p_.w_obstacle > 0 && map_) {
@@ -184,23 +199,37 @@ void Smoother::gradient(const std::vector<Point2>& x, std::vector<Point2>* gout)
   }
 }
 
+namespace {
+
+/// The points of a path as an n x 2 matrix, one point per row [m] (no copy: Point2 is two
+/// doubles).
+using PointMat = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+static_assert(sizeof(Point2) == 2 * sizeof(double), "Point2 must be two packed doubles");
+Eigen::Map<PointMat> as_mat(std::vector<Point2>& v) {
+  return Eigen::Map<PointMat>(&v[0].x, static_cast<Eigen::Index>(v.size()), 2);
+}
+
+}  // namespace
+
 SmootherResult Smoother::smooth(const std::vector<Point2>& input, bool keep_history) const {
   SmootherResult res;
   res.points = input;
   const int n = static_cast<int>(input.size());
   if (n < 3) return res;
+  if (p_.mode == SmootherMode::kOriginal) return smooth_as_shipped(input, keep_history);
   const bool proposed = p_.mode == SmootherMode::kProposed;
   // Per-point update weight: 0 for fixed points, the near-edge weight (eq. 12-13) otherwise.
-  std::vector<double> w(n, 1.0);
-  w[0] = w[n - 1] = 0.0;
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(n);
+  w(0) = w(n - 1) = 0.0;
   if (proposed) {
     if (p_.use_near_edge_weight)
-      for (int i = 1; i < n - 1; ++i) w[i] = near_edge_weight(i, n, p_.x_sat);
-    if (p_.pin_end_tangents && n >= 5) w[1] = w[n - 2] = 0.0;
+      for (int i = 1; i < n - 1; ++i) w(i) = near_edge_weight(i, n, p_.x_sat);
+    if (p_.pin_end_tangents && n >= 5) w(1) = w(n - 2) = 0.0;
   }
-  std::vector<Point2> x = input, trial(n), grad, d(n, Point2{0, 0}), z(n), z_prev(n), r_prev(n);
+  std::vector<Point2> x = input, trial(n), grad;
   double f = objective(x);
   double kbar = average_curvature(x);
+  double kbar_low = kbar;  // lowest average curvature of the accepted iterates
   auto kmax_of = [](const std::vector<Point2>& pts) {
     const auto k = discrete_curvature(pts);
     return k.empty() ? 0.0 : *std::max_element(k.begin(), k.end());
@@ -216,7 +245,7 @@ SmootherResult Smoother::smooth(const std::vector<Point2>& input, bool keep_hist
   auto reject = [&](const std::vector<Point2>& cand) {
     const double kbar_new = average_curvature(cand);
     if (terminate) {
-      if (kbar_new > kbar) {
+      if (kbar_new > kbar_low + p_.kbar_tolerance && kbar_new > kbar) {
         res.stop = SmootherStop::kAverageCurvatureRose;
         return true;
       }
@@ -228,6 +257,7 @@ SmootherResult Smoother::smooth(const std::vector<Point2>& input, bool keep_hist
       kmax_prev = kmax_new;
     }
     kbar = kbar_new;
+    kbar_low = std::min(kbar_low, kbar);
     return false;
   };
   auto accept = [&](std::vector<Point2>* cand) {
@@ -237,49 +267,72 @@ SmootherResult Smoother::smooth(const std::vector<Point2>& input, bool keep_hist
     if (keep_history) res.history.push_back(x);
   };
   if (!proposed || p_.solver == SmootherSolver::kFixedStep) {
-    // Fixed-step descent x_i -= alpha * w_i * grad_i / (w_o + w_k + w_s), the scheme of the
-    // open-source implementation the paper modified. kOriginal: published gradient, fixed count.
+    // Fixed-step descent x_i -= alpha * w_i * grad_i / (w_o + w_k + w_s) over all points at
+    // once. kOriginalWk1: published gradient, fixed count.
     const double wsum = p_.w_obstacle + p_.w_curvature + p_.w_smoothness;
     const double step = wsum > 0 ? p_.alpha / wsum : 0.0;
     for (int it = 0; it < p_.max_iterations; ++it) {
       gradient(x, &grad);
-      for (int i = 0; i < n; ++i)
-        trial[i] = {x[i].x - step * w[i] * grad[i].x, x[i].y - step * w[i] * grad[i].y};
+      as_mat(trial) = as_mat(x) - step * (w.asDiagonal() * as_mat(grad));
       if (reject(trial)) break;
       accept(&trial);
     }
     res.points = std::move(x);
     return res;
   }
+  // Preconditioner of the search direction: z = W S W r with W the update weights and
+  // S = (I + lambda L)^-1, L the Laplacian of the path graph (a Sobolev gradient, Neuberger;
+  // Renka's path smoothing). It spreads a point's push over about `direction_length` of arc
+  // length, so that one iteration bends the path gently instead of kinking one point (a kink of
+  // 0.05 m at 0.5 m spacing is a curvature of 0.4 1/m, which trips the termination test).
+  double spacing = 0.0;
+  for (int i = 1; i < n; ++i) spacing += std::hypot(x[i].x - x[i - 1].x, x[i].y - x[i - 1].y);
+  spacing /= (n - 1);
+  const double lambda =
+      spacing > 0 && p_.direction_length > 0 ? std::pow(p_.direction_length / spacing, 2) : 0.0;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> sobolev;
+  if (lambda > 0) {
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(3 * n);
+    for (int i = 0; i < n; ++i) {
+      const int deg = (i > 0) + (i < n - 1);
+      t.emplace_back(i, i, 1.0 + lambda * deg);
+      if (i > 0) t.emplace_back(i, i - 1, -lambda);
+      if (i < n - 1) t.emplace_back(i, i + 1, -lambda);
+    }
+    Eigen::SparseMatrix<double> a(n, n);
+    a.setFromTriplets(t.begin(), t.end());
+    sobolev.compute(a);
+  }
+  auto precondition = [&](const PointMat& r) -> PointMat {
+    PointMat z = w.asDiagonal() * r;
+    if (lambda > 0) z = sobolev.solve(z);
+    return w.asDiagonal() * z;
+  };
+  PointMat d = PointMat::Zero(n, 2), r_prev = PointMat::Zero(n, 2);
   double zr_prev = 0.0;
   bool have_dir = false;
   for (int it = 0; it < p_.max_iterations; ++it) {
     gradient(x, &grad);
-    // Preconditioned residual z = W r, r = -grad.
-    double zr = 0.0, beta_num = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const Point2 r = {-grad[i].x, -grad[i].y};
-      z[i] = {w[i] * r.x, w[i] * r.y};
-      zr += dot(z[i], r);
-      beta_num += dot(z[i], sub(r, r_prev[i]));
-      r_prev[i] = r;
-    }
+    // Preconditioned residual z = P r, r = -grad; Polak-Ribiere+ with restart when the
+    // direction is not a descent direction.
+    const PointMat r = -as_mat(grad);
+    const PointMat z = precondition(r);
+    const double zr = z.cwiseProduct(r).sum();
+    const double beta_num = z.cwiseProduct(r - r_prev).sum();
+    r_prev = r;
     if (zr < 1e-18) {
       res.stop = SmootherStop::kConverged;
       break;
     }
-    // Polak-Ribiere+ with restart when the direction is not a descent direction.
-    double beta = have_dir ? std::max(0.0, beta_num / zr_prev) : 0.0;
-    double slope = 0.0, dmax = 0.0;
-    for (int i = 0; i < n; ++i) {
-      d[i] = {z[i].x + beta * d[i].x, z[i].y + beta * d[i].y};
-      slope += dot(d[i], r_prev[i]);
-    }
+    const double beta = have_dir ? std::max(0.0, beta_num / zr_prev) : 0.0;
+    d = z + beta * d;
+    double slope = d.cwiseProduct(r).sum();
     if (slope <= 0) {
-      for (int i = 0; i < n; ++i) d[i] = z[i];
+      d = z;
       slope = zr;
     }
-    for (int i = 0; i < n; ++i) dmax = std::max(dmax, norm(d[i]));
+    double dmax = d.rowwise().norm().maxCoeff();
     zr_prev = zr;
     have_dir = true;
     if (dmax < 1e-12) {
@@ -293,16 +346,13 @@ SmootherResult Smoother::smooth(const std::vector<Point2>& input, bool keep_hist
     for (int attempt = 0; attempt < 2 && !accepted; ++attempt) {
       if (attempt == 1) {  // restart along the preconditioned steepest descent
         if (beta == 0.0) break;
-        dmax = 0.0;
-        for (int i = 0; i < n; ++i) {
-          d[i] = z[i];
-          dmax = std::max(dmax, norm(d[i]));
-        }
+        d = z;
+        dmax = d.rowwise().norm().maxCoeff();
         slope = zr;
         alpha = p_.max_step / dmax;
       }
       for (int ls = 0; ls < 20; ++ls) {
-        for (int i = 0; i < n; ++i) trial[i] = {x[i].x + alpha * d[i].x, x[i].y + alpha * d[i].y};
+        as_mat(trial) = as_mat(x) + alpha * d;
         f_new = objective(trial);
         if (f_new <= f - 1e-4 * alpha * slope) {
           accepted = true;
@@ -318,6 +368,51 @@ SmootherResult Smoother::smooth(const std::vector<Point2>& input, bool keep_hist
     if (reject(trial)) break;
     accept(&trial);
     f = f_new;
+  }
+  res.points = std::move(x);
+  return res;
+}
+
+SmootherResult Smoother::smooth_as_shipped(const std::vector<Point2>& input,
+                                           bool keep_history) const {
+  // The open-source hybrid A* smoother as shipped (see smoother.hpp): Gauss-Seidel sweeps over
+  // points 2 .. n-3, each moved by alpha / (w_o + w_k + w_s) times the negative sum of its
+  // obstacle term 2 w_o (d - d_max) (x - o) / d, its smoothness term
+  // w_s (x_{i-2} - 4 x_{i-1} + 6 x_i - 4 x_{i+1} + x_{i+2}) and its curvature term (w_k = 0 as
+  // shipped); a move that would leave the map is skipped; a fixed count of sweeps.
+  constexpr double kWo = 0.2, kWk = 0.0, kWs = 0.2, kAlpha = 0.1, kDmax = 2.0;
+  constexpr int kSweeps = 500;
+  SmootherResult res;
+  std::vector<Point2> x = input;
+  const int n = static_cast<int>(x.size());
+  res.average_curvature.push_back(average_curvature(x));
+  if (keep_history) res.history.push_back(x);
+  const double step = kAlpha / (kWo + kWk + kWs);
+  for (int it = 0; it < kSweeps && n >= 5; ++it) {
+    for (int i = 2; i < n - 2; ++i) {
+      Point2 corr{0.0, 0.0};
+      if (map_) {
+        const GridMap& g = map_->grid;
+        const int ci = g.cell_x(x[i].x), cj = g.cell_y(x[i].y);
+        if (g.in_bounds(ci, cj)) {
+          const Point2 o = map_->distance.nearest_obstacle(ci, cj);
+          const Point2 v = sub(x[i], o);
+          const double dist = norm(v);
+          if (dist < kDmax && dist > 1e-9) {
+            corr.x -= 2.0 * kWo * (dist - kDmax) * v.x / dist;
+            corr.y -= 2.0 * kWo * (dist - kDmax) * v.y / dist;
+          }
+        }
+      }
+      corr.x -= kWs * (x[i - 2].x - 4 * x[i - 1].x + 6 * x[i].x - 4 * x[i + 1].x + x[i + 2].x);
+      corr.y -= kWs * (x[i - 2].y - 4 * x[i - 1].y + 6 * x[i].y - 4 * x[i + 1].y + x[i + 2].y);
+      const Point2 moved{x[i].x + step * corr.x, x[i].y + step * corr.y};
+      if (map_ && !map_->grid.contains(moved.x, moved.y)) continue;
+      x[i] = moved;
+    }
+    ++res.iterations;
+    res.average_curvature.push_back(average_curvature(x));
+    if (keep_history) res.history.push_back(x);
   }
   res.points = std::move(x);
   return res;

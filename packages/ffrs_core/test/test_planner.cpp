@@ -92,7 +92,7 @@ TEST(Planner, RandomQueriesSatisfyEveryConstraint) {
 TEST(Planner, OriginalModeWithoutFallbackMayReturnInvalidButProposedNever) {
   auto ctx = test::make_context(plant());
   PlannerParams orig;
-  orig.smoother.mode = SmootherMode::kOriginal;
+  orig.smoother.mode = SmootherMode::kOriginalWk1;
   orig.smoother.w_curvature = 1.0;
   orig.smoother.max_iterations = 200;
   orig.fallback = true;  // with fallback even the original never returns an invalid path

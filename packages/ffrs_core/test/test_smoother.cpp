@@ -73,7 +73,7 @@ TEST(Smoother, ProposedGradientMatchesFiniteDifferences) {
 
 TEST(Smoother, PublishedGradientDiffersFromFiniteDifferences) {
   SmootherParams sp;
-  sp.mode = SmootherMode::kOriginal;
+  sp.mode = SmootherMode::kOriginalWk1;
   sp.w_obstacle = 0.0;
   sp.w_smoothness = 0.0;
   sp.w_curvature = 1.0;
@@ -130,6 +130,7 @@ TEST(Smoother, CurvatureTermAloneRespectsTheLimitOnlyWithTheCorrectedGradient) {
   sp.use_termination = false;  // the experiment isolates the gradient
   sp.use_near_edge_weight = false;
   sp.pin_end_tangents = false;
+  sp.direction_length = 0.0;  // and the paper's plain (unsmoothed) direction
   const auto input = kinked_turn();
   ASSERT_GT(max_of(discrete_curvature(input)), 0.3);
 
@@ -138,7 +139,7 @@ TEST(Smoother, CurvatureTermAloneRespectsTheLimitOnlyWithTheCorrectedGradient) {
   EXPECT_GT(prop.iterations, 5);
   EXPECT_LE(max_of(discrete_curvature(prop.points)), 0.2);
 
-  sp.mode = SmootherMode::kOriginal;
+  sp.mode = SmootherMode::kOriginalWk1;
   const auto orig = Smoother(nullptr, sp).smooth(input);
   EXPECT_EQ(orig.iterations, 100);
   EXPECT_GT(max_of(discrete_curvature(orig.points)), 0.25);
@@ -176,7 +177,7 @@ TEST(Smoother, LoopShrinksWithTheOriginalButNotWithTheProposedTermination) {
   std::vector<Point2> shifted = input;
   for (auto& q : shifted) q = {q.x + 30.0, q.y + 30.0};
 
-  sp.mode = SmootherMode::kOriginal;
+  sp.mode = SmootherMode::kOriginalWk1;
   const auto orig = Smoother(ctx, sp).smooth(shifted);
   sp.mode = SmootherMode::kProposed;
   const auto prop = Smoother(ctx, sp).smooth(shifted);
@@ -208,6 +209,7 @@ TEST(Smoother, NearEdgeWeightKeepsEndHeadings) {
   sp.max_iterations = 10;  // a fixed budget, as in the experiment
   sp.use_termination = false;
   sp.pin_end_tangents = false;
+  sp.direction_length = 0.0;  // the paper's plain (unsmoothed) direction
   auto goal_heading_error = [](const std::vector<Point2>& x) {
     const std::size_t n = x.size();
     return std::abs(std::atan2(x[n - 1].y - x[n - 2].y, x[n - 1].x - x[n - 2].x));
@@ -225,13 +227,69 @@ TEST(Smoother, NearEdgeWeightKeepsEndHeadings) {
 TEST(Smoother, EndpointsNeverMove) {
   std::mt19937 rng(2);
   auto x = wiggly(rng, 25);
-  for (SmootherMode m : {SmootherMode::kOriginal, SmootherMode::kProposed}) {
+  for (SmootherMode m :
+       {SmootherMode::kOriginal, SmootherMode::kOriginalWk1, SmootherMode::kProposed}) {
     SmootherParams sp;
     sp.mode = m;
     const auto r = Smoother(nullptr, sp).smooth(x);
     EXPECT_DOUBLE_EQ(r.points.front().x, x.front().x);
     EXPECT_DOUBLE_EQ(r.points.back().y, x.back().y);
   }
+}
+
+// The open-source smoother as shipped: its own constants (the configured weights change
+// nothing), 500 sweeps, the first and last two points fixed, and on a zigzag the smoothness
+// term lowers the curvature without running away.
+TEST(Smoother, OriginalAsShippedUsesItsOwnConstantsAndKeepsTwoPointsAtEachEnd) {
+  std::vector<Point2> zig;
+  for (int i = 0; i < 40; ++i) zig.push_back({10.0 + 0.5 * i, 20.0 + ((i % 2) ? 0.1 : -0.1)});
+  auto ctx = test::make_context(test::make_grid(60, 40, 1.0));
+  SmootherParams a, b;
+  a.mode = b.mode = SmootherMode::kOriginal;
+  b.w_obstacle = 3.0;
+  b.w_curvature = 2.0;
+  b.w_smoothness = 0.01;
+  b.max_iterations = 3;
+  const auto ra = Smoother(ctx, a).smooth(zig);
+  const auto rb = Smoother(ctx, b).smooth(zig);
+  EXPECT_EQ(ra.iterations, 500);
+  ASSERT_EQ(ra.points.size(), rb.points.size());
+  for (std::size_t i = 0; i < zig.size(); ++i) {
+    EXPECT_DOUBLE_EQ(ra.points[i].x, rb.points[i].x);
+    EXPECT_DOUBLE_EQ(ra.points[i].y, rb.points[i].y);
+  }
+  for (std::size_t i : {std::size_t{0}, std::size_t{1}, zig.size() - 2, zig.size() - 1}) {
+    EXPECT_DOUBLE_EQ(ra.points[i].x, zig[i].x);
+    EXPECT_DOUBLE_EQ(ra.points[i].y, zig[i].y);
+  }
+  EXPECT_GT(std::abs(ra.points[20].y - zig[20].y), 0.05);
+  EXPECT_LT(max_of(discrete_curvature(ra.points)), 0.5 * max_of(discrete_curvature(zig)));
+}
+
+// A straight search path 1.2 m beside a wall (the rear axle; 1.7 m from the nearest blocked
+// cell's centre, inside the obstacle term's 2 m): the proposed smoother must act on it, moving the
+// points in the obstacle term's range away from the wall, without a point over the curvature limit.
+// Without the Sobolev preconditioner the first push kinks single points and the termination test
+// stops at once.
+TEST(Smoother, ProposedActsOnASmoothPathBesideAWall) {
+  auto ctx = test::make_context(test::make_grid(80, 40, 1.0, {{30, 50, 18, 20}}));
+  std::vector<Point2> p;  // the wall covers y in [18, 21]
+  for (int i = 0; i <= 100; ++i) p.push_back({15.0 + 0.5 * i, 22.2});
+  SmootherParams sp;
+  sp.mode = SmootherMode::kProposed;
+  sp.kappa_max = 0.196;
+  sp.kappa_limit = 0.199;
+  sp.kbar_tolerance = 0.005;
+  const auto with = Smoother(ctx, sp).smooth(p);
+  EXPECT_GT(with.iterations, 3);
+  EXPECT_LE(max_of(discrete_curvature(with.points)), 0.199);
+  double moved = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p[i].x > 32 && p[i].x < 48) moved = std::max(moved, with.points[i].y - p[i].y);
+  EXPECT_GT(moved, 0.1) << "points beside the wall move away from it";
+  sp.direction_length = 0.0;
+  const auto without = Smoother(ctx, sp).smooth(p);
+  EXPECT_LT(without.iterations, with.iterations);
 }
 
 }  // namespace

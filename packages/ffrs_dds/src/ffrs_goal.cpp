@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
                  "first publish this robot pose x,y,yaw_deg on rt/initialpose");
   app.add_option("--robot", robot, "robot id (default: the planner's robot)");
   app.add_option("--id", id, "request id (default: generated)");
-  app.add_option("--smoother", smoother, "original | proposed (default: the planner's)");
+  app.add_option("--smoother", smoother,
+                 "original | original_wk1 | proposed (default: the planner's)");
   app.add_option("--time-budget", time_budget, "search time budget [s] (0: the planner's)");
   app.add_flag("--goal-pose", goal_pose, "publish on rt/goal_pose as rviz2 does");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));

@@ -34,7 +34,12 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"heuristic_cell", number(&s.heuristic_cell)},
              {"shortcut_gentle_factor", number(&s.shortcut_gentle_factor)},
              {"backward_after", number(&s.backward_after)},
-             {"backward_budget", number(&s.backward_budget)}};
+             {"backward_budget", number(&s.backward_budget)},
+             {"clearance", number(&s.clearance)},
+             {"clearance_soft", number(&s.clearance_soft)},
+             {"clearance_weight", number(&s.clearance_weight)},
+             {"clearance_end_zone", number(&s.clearance_end_zone)},
+             {"shot_patience", number(&s.shot_patience)}};
   SmootherParams& m = p.smoother;
   smoother_ = {{"mode", text(&mode_)},
                {"w_obstacle", number(&m.w_obstacle)},
@@ -44,7 +49,9 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
                {"max_iterations", number(&m.max_iterations)},
                {"x_sat", number(&m.x_sat)},
                {"max_step", number(&m.max_step)},
-               {"alpha", number(&m.alpha)}};
+               {"alpha", number(&m.alpha)},
+               {"kbar_tolerance", number(&m.kbar_tolerance)},
+               {"direction_length", number(&m.direction_length)}};
   planner = {{"search", section(&search_)},
              {"smoother", section(&smoother_)},
              {"smooth", boolean(&p.smooth)},
@@ -69,7 +76,8 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
 
 bool PlannerParamFields::finish(std::string* error) {
   if (!parse_smoother_mode(mode_, &params_->smoother.mode)) {
-    *error = "key 'planner.smoother.mode': expected original or proposed, got '" + mode_ + "'";
+    *error = "key 'planner.smoother.mode': expected original, original_wk1 or proposed, got '" +
+             mode_ + "'";
     return false;
   }
   std::string verr;

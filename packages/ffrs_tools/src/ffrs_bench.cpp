@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -63,8 +65,8 @@ int main(int argc, char** argv) {
   app.add_option("--profile", profile_path,
                  "vehicle profile YAML (config/profiles): robot and planner settings instead of "
                  "the problem's robot");
-  app.add_option("--smoother", smoother, "original | proposed")
-      ->check(CLI::IsMember({"original", "proposed"}));
+  app.add_option("--smoother", smoother, "original | original_wk1 | proposed")
+      ->check(CLI::IsMember({"original", "original_wk1", "proposed"}));
   app.add_option("--threads", threads, "worker threads (one planner each)")
       ->check(CLI::Range(1, 64));
   app.add_option("--out", out_dir, "output folder for paths.csv, summary.csv, metrics.json")
@@ -148,23 +150,32 @@ int main(int argc, char** argv) {
   }
   ffrs::io::write_paths_csv_header(paths, &err);
   summary << "id,status,time_ms,planner_status,source,length_m,expansions,search_ms,smooth_ms,"
-             "smoother_iterations,smoother_stop,reason\n";
-  ffrs::RunAccumulator acc(params.robot.kappa_max);
+             "smoother_iterations,smoother_stop,clearance_m,clearance_short_at_m,reason\n";
+  ffrs::RunAccumulator acc(params.robot.kappa_max, params.search.clearance);
   std::map<std::string, int> failures;
+  std::vector<double> iterations;  // accepted smoother iterations of the returned paths
   for (std::size_t k = 0; k < queries.size(); ++k) {
     const ffrs::PlanResult& r = outcomes[k].result;
     const std::string st = bench_status(r);
+    ffrs::PathEvaluation e;
+    e.clearance = e.clearance_short_at = std::nan("");
+    if (st == "ok") {
+      e = ffrs::evaluate_path(ctx->grid, params.robot.footprint, params.robot.kappa_max, r.path,
+                              queries[k].start, queries[k].goal);
+      iterations.push_back(r.smoother_iterations);
+    }
     char buf[512];
     std::snprintf(buf, sizeof buf, "%d,%s,%.3f,%s,%s,%.3f,%zu,%.3f,%.3f,%d,%s,", queries[k].id,
                   st.c_str(), outcomes[k].wall_ms, ffrs::to_string(r.status),
                   ffrs::to_string(r.source), r.length, r.expansions, r.search_ms, r.smooth_ms,
                   r.smoother_iterations, ffrs::to_string(r.smoother_stop));
-    summary << buf << csv_escape(r.reason) << "\n";
+    summary << buf;
+    if (std::isfinite(e.clearance)) summary << e.clearance;  // empty: no path or a collision
+    summary << ",";
+    if (std::isfinite(e.clearance_short_at)) summary << e.clearance_short_at;
+    summary << "," << csv_escape(r.reason) << "\n";
     if (st == "ok") {
       ffrs::io::write_paths_csv_rows(paths, queries[k].id, r.path, &err);
-      const ffrs::PathEvaluation e =
-          ffrs::evaluate_path(ctx->grid, params.robot.footprint, params.robot.kappa_max, r.path,
-                              queries[k].start, queries[k].goal);
       acc.add(&e, outcomes[k].wall_ms);
     } else {
       acc.add(nullptr, outcomes[k].wall_ms);
@@ -176,7 +187,19 @@ int main(int argc, char** argv) {
                             " / " + (no_smooth ? std::string("no smoothing") : smoother) +
                             (params.fallback ? "" : " (no fallback)");
   std::ofstream(out_dir + "/metrics.json") << ffrs::summary_json(s, label) << "\n";
-  const std::string table = ffrs::format_table1(s, label);
+  std::string table = ffrs::format_table1(s, label);
+  if (!no_smooth && !iterations.empty()) {
+    const ffrs::Stats it = ffrs::compute_stats(iterations);
+    const auto acted =
+        std::count_if(iterations.begin(), iterations.end(), [](double v) { return v > 0; });
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "smoother iterations median / mean          %.0f / %.1f; > 0 on %ld of %zu "
+                  "paths (%.1f %%)\n",
+                  it.p50, it.mean, static_cast<long>(acted), iterations.size(),
+                  100.0 * static_cast<double>(acted) / static_cast<double>(iterations.size()));
+    table += line;
+  }
   std::ofstream(out_dir + "/table.txt") << table;
   std::cout << table;
   std::cout << "failures by status:";

@@ -31,8 +31,8 @@ int main(int argc, char** argv) {
   app.add_option("--goal", goal_s, "goal pose x,y,yaw_deg");
   app.add_option("--out", out_dir, "output folder");
   app.add_option("--smoother", smoother,
-                 "original | proposed (default: the profile's, or proposed)")
-      ->check(CLI::IsMember({"original", "proposed"}));
+                 "original | original_wk1 | proposed (default: the profile's, or proposed)")
+      ->check(CLI::IsMember({"original", "original_wk1", "proposed"}));
   app.add_flag("--compare", compare, "also draw the unsmoothed search path");
   std::string profile_path;
   std::optional<double> length, width, overhang, kappa, budget;

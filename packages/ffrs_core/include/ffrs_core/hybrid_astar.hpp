@@ -7,7 +7,12 @@
  * curvature, so they follow from the configured turning radius. The heuristic is
  * max(obstacle-aware 2-D grid distance, obstacle-free Dubins distance). Each popped state tries
  * an analytic Dubins expansion to the exact goal pose (how often depends on its distance to the
- * goal); a shot that is collision-free ends the search.
+ * goal); a collision-free shot ends the search once no open state can lead to a cheaper path
+ * (at once when the shot pays no clearance cost).
+ *
+ * Costs: arc length, steering penalties and the soft clearance cost (clearance_cost.hpp), the
+ * latter also on analytic shots and on the Dubins shortcuts of the found chain, so that neither
+ * undoes it (compare Nav2 Smac's analytic_expansion_max_cost).
  */
 #pragma once
 
@@ -18,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "ffrs_core/clearance_cost.hpp"
 #include "ffrs_core/collision_checker.hpp"
 #include "ffrs_core/dubins.hpp"
 #include "ffrs_core/obstacle_heuristic.hpp"
@@ -70,6 +76,21 @@ struct SearchParams {
   /// search radius itself. 1 (or less): the search radius only.
   double shortcut_gentle_factor = 2.0;
   int backward_budget = 10000;  ///< bins the backward reachability search may settle
+  /// Soft clearance (clearance_cost.hpp): the desired footprint clearance [m] (0: off). The
+  /// cost starts `clearance_soft` [m] above it (so that a path with room keeps the desired
+  /// clearance rather than settling just below it) and grows quadratically to
+  /// `clearance_weight` times the length at zero clearance; it is charged on primitives, Dubins
+  /// shots and shortcuts alike. Not charged within `clearance_end_zone` [m] of the start and goal
+  /// positions (the query's own poses may stand close to an obstacle). A collision stays a
+  /// collision: the hard margin is the checker's.
+  double clearance = 1.0;
+  double clearance_soft = 0.5;
+  double clearance_weight = 8.0;
+  double clearance_end_zone = 4.0;
+  /// A collision-free shot that pays clearance cost is kept at the latest after as many
+  /// further expansions as it took to find it, and at least this many (then the search stops
+  /// looking for a cheaper path).
+  int shot_patience = 2000;
 };
 
 /// @brief Outcome of one search.

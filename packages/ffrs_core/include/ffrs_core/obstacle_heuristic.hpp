@@ -53,6 +53,14 @@ class ObstacleHeuristic {
   /// Edge [m] of the heuristic's cells (a multiple of the map resolution).
   double cell_size() const { return res_; }
 
+  /// Charges the soft clearance cost of the search (clearance_cost.hpp) on the grid too: a step
+  /// costs its length times 1 + the mean of its two cells' penalties, a cell's penalty being
+  /// weight ((desired - c) / desired)^2 for the clearance estimate c = (distance-field value of
+  /// the cell) - `lateral` [m] below `desired` [m] (the robot's half width: the clearance of a
+  /// footprint beside an obstacle). Cells within `end_zone` [m] of the start or the goal are not
+  /// charged, as in the search. Takes effect at the next reset(); desired 0 turns it off.
+  void set_clearance_cost(double desired, double weight, double lateral, double end_zone);
+
  private:
   double settle(int idx);  // resumes the search until idx is closed
   bool traversable(int idx) const { return pass_[idx] != 0; }
@@ -79,6 +87,10 @@ class ObstacleHeuristic {
     bool operator<(const Item& o) const { return f > o.f; }
   };
   std::vector<Item> open_;
+  std::vector<float> penalty_;  // per heuristic cell; empty: no clearance cost
+  double end_zone_ = 0.0;       // [m]
+  Point2 zone_a_{}, zone_b_{};  // start and goal of the current query
+  float cell_penalty(int idx) const;
   int start_i_ = 0, start_j_ = 0;
   std::size_t settled_ = 0;
   bool goal_valid_ = false;

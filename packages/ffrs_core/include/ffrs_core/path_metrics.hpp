@@ -91,7 +91,32 @@ struct PathEvaluation {
   /// Any erroneous point, collision, reverse, coarse segment, position error > 0.5 m, or
   /// malformed (README "erroneous path").
   bool erroneous = false;
+  /// [m] README "clearance" (path_clearance()): a rung of kClearanceLadder, 0 when only the bare
+  /// footprint is free; NaN for a malformed path or one with a collision.
+  double clearance = 0.0;
+  /// [m] arc length of the first pose where the next rung above `clearance` collides (NaN when
+  /// none does, or no clearance was computed).
+  double clearance_short_at = 0.0;
 };
+
+/// @brief Margins [m] of the clearance ladder (bench README "clearance").
+inline constexpr double kClearanceLadder[] = {0.25, 0.5, 0.75, 1.0, 1.5, 2.0};
+/// @brief Arc length [m] left out at each end of a path by the clearance metric.
+inline constexpr double kClearanceEndSkip = 5.0;
+/// @brief Pose spacing [m] of the clearance metric along each segment.
+inline constexpr double kClearanceStep = 0.1;
+
+/**
+ * @brief Clearance of a path (bench README "clearance"): the largest margin m of
+ * kClearanceLadder such that the footprint grown by m on every side (length + 2m, width + 2m,
+ * same centre) overlaps no blocked cell and stays in the map at poses every <= 0.1 m along each
+ * segment (both ends included) with the segment's heading, leaving out the first and last 5 m of
+ * arc length; 0 when no rung is free. A path of at most 10 m has no pose left: 2.0.
+ * `first_short_at`, when given, receives the arc length [m] of the first pose where the next
+ * rung above the result collides (NaN when every rung is free).
+ */
+double path_clearance(const GridMap& map, const Footprint& footprint, const Path& path,
+                      double* first_short_at = nullptr);
 
 /**
  * @brief Evaluates one returned path against the bench README metric definitions.
@@ -176,13 +201,19 @@ struct RunSummary {
   Stats path_length_m;          ///< [m] one value per well-formed success
   Stats time_ms;                ///< [ms] all queries
   Stats time_ms_successes;      ///< [ms] queries that returned a path
+  Stats clearance_m;            ///< [m] README "clearance", one value per collision-free path
+  std::size_t clearance_under_half = 0;    ///< of those, paths with clearance < 0.5 m
+  double clearance_target = 0.0;           ///< [m] desired clearance (0: not reported)
+  std::size_t clearance_under_target = 0;  ///< paths with clearance < clearance_target
 };
 
 /// @brief Collects PathEvaluation results of a run and produces a RunSummary.
 class RunAccumulator {
  public:
   /// @param kappa_max  limit reported in the summary [1/m] (0 = unknown, not reported)
-  explicit RunAccumulator(double kappa_max = 0.0) : kappa_max_(kappa_max) {}
+  /// @param clearance_target  desired clearance [m] whose shortfall is counted (0 = none)
+  explicit RunAccumulator(double kappa_max = 0.0, double clearance_target = 0.0)
+      : kappa_max_(kappa_max), clearance_target_(clearance_target) {}
 
   /**
    * @brief Adds one query.
@@ -196,9 +227,10 @@ class RunAccumulator {
 
  private:
   double kappa_max_ = 0.0;
+  double clearance_target_ = 0.0;
   RunSummary counts_;
   std::vector<double> curvature_variation_, goal_heading_, start_heading_, length_ratio_,
-      path_length_, time_all_, time_ok_;
+      path_length_, time_all_, time_ok_, clearance_;
 };
 
 /**

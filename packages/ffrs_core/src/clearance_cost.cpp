@@ -1,0 +1,78 @@
+#include "ffrs_core/clearance_cost.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ffrs {
+
+ClearanceCost::ClearanceCost(std::shared_ptr<const MapContext> map, const Footprint& fp,
+                             double desired, double weight)
+    : map_(std::move(map)), desired_(std::max(0.0, desired)), weight_(std::max(0.0, weight)) {
+  centre_offset_ = fp.center_offset();
+  half_len_ = 0.5 * fp.length;
+  half_wid_ = 0.5 * fp.width;
+  circ_r_ = 0.5 * std::hypot(fp.length, fp.width);
+  const double x0 = -fp.rear_overhang, x1 = fp.length - fp.rear_overhang;
+  const double y0 = -0.5 * fp.width, y1 = 0.5 * fp.width;
+  // Corners and points at most 1 m apart along each side.
+  const int nl = std::max(1, static_cast<int>(std::ceil(fp.length)));
+  const int nw = std::max(1, static_cast<int>(std::ceil(fp.width)));
+  for (int k = 0; k < nl; ++k) {
+    const double x = x0 + (x1 - x0) * k / nl;
+    outline_.push_back({x, y0});
+    outline_.push_back({x1 - (x1 - x0) * k / nl, y1});
+  }
+  for (int k = 0; k < nw; ++k) {
+    outline_.push_back({x1, y0 + (y1 - y0) * k / nw});
+    outline_.push_back({x0, y1 - (y1 - y0) * k / nw});
+  }
+}
+
+double ClearanceCost::clearance(double x, double y, double c, double s) const {
+  const GridMap& g = map_->grid;
+  const double h = 0.5 * g.resolution();
+  // A cell square's half extent along either rectangle axis.
+  const double hp = h * (std::abs(c) + std::abs(s));
+  const double cx = x + centre_offset_ * c, cy = y + centre_offset_ * s;
+  double best = 1e9;
+  for (const Point2& q : outline_) {
+    const double px = x + c * q.x - s * q.y;
+    const double py = y + s * q.x + c * q.y;
+    // The four cells whose centres surround the sample: the blocked cell nearest to the sample
+    // is, but for rare ties, the nearest of one of theirs.
+    const int i0 = std::clamp(
+        static_cast<int>(std::floor((px - g.origin().x) / g.resolution() - 0.5)), 0, g.width() - 2);
+    const int j0 = std::clamp(
+        static_cast<int>(std::floor((py - g.origin().y) / g.resolution() - 0.5)), 0, g.height() - 2);
+    for (int k = 0; k < 4; ++k) {
+      const Point2 o = map_->distance.nearest_obstacle(i0 + (k & 1), j0 + (k >> 1));
+      // The margin by which the rectangle could grow on every side before it meets the cell
+      // (the clearance metric grows the rectangle, so this is its notion of distance).
+      const double u = std::abs((o.x - cx) * c + (o.y - cy) * s) - half_len_ - hp;
+      const double v = std::abs(-(o.x - cx) * s + (o.y - cy) * c) - half_wid_ - hp;
+      best = std::min(best, std::max(u, v));
+    }
+  }
+  return std::max(best, 0.0);
+}
+
+double ClearanceCost::penalty_of(double clearance) const {
+  if (!enabled() || clearance >= desired_) return 0.0;
+  const double r = (desired_ - std::max(clearance, 0.0)) / desired_;
+  return weight_ * r * r;
+}
+
+double ClearanceCost::penalty(double x, double y, double c, double s) const {
+  if (!enabled()) return 0.0;
+  // Far from obstacles: the circumscribed circle is clear by the desired clearance (the cell
+  // value counts from the cell centre, at most 0.71 cells from the rectangle's centre, to the
+  // nearest blocked cell's centre, half a cell from its edge).
+  const GridMap& g = map_->grid;
+  const double cx = x + centre_offset_ * c, cy = y + centre_offset_ * s;
+  const double room = map_->distance.distance(g.cell_x(cx), g.cell_y(cy)) -
+                      1.21 * g.resolution() - circ_r_;
+  if (room >= desired_) return 0.0;
+  return penalty_of(clearance(x, y, c, s));
+}
+
+}  // namespace ffrs

@@ -47,6 +47,7 @@ planner:
     clearance_soft: 0.5   # [m] the cost starts this far above the desired clearance
     clearance_weight: 8.0 # extra cost per metre at zero clearance, times the length
     clearance_end_zone: 4.0  # [m] not charged this close to the start and goal
+    shot_patience: 500    # expansions a shot that pays clearance cost waits for a cheaper path
   smoother:
     mode: proposed        # proposed | original (as the open-source smoother ships) | original_wk1
     w_obstacle: 0.1

@@ -57,6 +57,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ffrs_coreConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/ffrs_coreConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffrs_core)
 
+# Development tool, not installed: wall time of the smoother's CG iterations.
+add_executable(ffrs_smoother_bench bench/smoother_bench.cpp)
+target_link_libraries(ffrs_smoother_bench PRIVATE ffrs_core ffrs_core_warnings)
+
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)

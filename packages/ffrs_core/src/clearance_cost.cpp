@@ -38,14 +38,12 @@ double ClearanceCost::clearance(double x, double y, double c, double s) const {
   for (const Point2& q : outline_) {
     const double px = x + c * q.x - s * q.y;
     const double py = y + s * q.x + c * q.y;
-    // The four cells whose centres surround the sample: the blocked cell nearest to the sample
-    // is, but for rare ties, the nearest of one of theirs.
-    const int i0 = std::clamp(
-        static_cast<int>(std::floor((px - g.origin().x) / g.resolution() - 0.5)), 0, g.width() - 2);
-    const int j0 = std::clamp(
-        static_cast<int>(std::floor((py - g.origin().y) / g.resolution() - 0.5)), 0, g.height() - 2);
-    for (int k = 0; k < 4; ++k) {
-      const Point2 o = map_->distance.nearest_obstacle(i0 + (k & 1), j0 + (k >> 1));
+    // The blocked cell nearest to the sample's cell (within about 0.7 cells of the one nearest
+    // to the sample itself).
+    const int i = std::clamp(g.cell_x(px), 0, g.width() - 1);
+    const int j = std::clamp(g.cell_y(py), 0, g.height() - 1);
+    {
+      const Point2 o = map_->distance.nearest_obstacle(i, j);
       // The margin by which the rectangle could grow on every side before it meets the cell
       // (the clearance metric grows the rectangle, so this is its notion of distance).
       const double u = std::abs((o.x - cx) * c + (o.y - cy) * s) - half_len_ - hp;
@@ -69,8 +67,8 @@ double ClearanceCost::penalty(double x, double y, double c, double s) const {
   // nearest blocked cell's centre, half a cell from its edge).
   const GridMap& g = map_->grid;
   const double cx = x + centre_offset_ * c, cy = y + centre_offset_ * s;
-  const double room = map_->distance.distance(g.cell_x(cx), g.cell_y(cy)) -
-                      1.21 * g.resolution() - circ_r_;
+  const double room =
+      map_->distance.distance(g.cell_x(cx), g.cell_y(cy)) - 1.21 * g.resolution() - circ_r_;
   if (room >= desired_) return 0.0;
   return penalty_of(clearance(x, y, c, s));
 }

@@ -383,22 +383,21 @@ struct HybridAStar::Impl {
     // candidate's cost includes its clearance cost, so a shortcut never trades clearance for
     // length beyond what the search's cost allows.
     std::array<DubinsPath, 6> cand{};
-    auto cost_of = [&](const Pose2D& a, const DubinsPath& d) {
-      return d.length() + chain_penalty(a, d.segments());
+    auto cheaper = [&](const Pose2D& a, const DubinsPath& d, double limit) {
+      return d.length() + chain_penalty(a, d.segments(), limit - d.length()) < limit;
     };
     auto join = [&](const Pose2D& a, const Pose2D& b, double limit) -> const DubinsPath* {
       if (p.shortcut_gentle_factor > 1.0) {
         cand[0] = dubins_shortest(a, b, p.shortcut_gentle_factor * radius);
-        if (cand[0].valid && cand[0].length() < limit && cost_of(a, cand[0]) < limit) {
+        if (cand[0].valid && cand[0].length() < limit) {
           ++*checks;
-          if (chain_free(a, cand[0].segments())) return &cand[0];
+          if (chain_free(a, cand[0].segments()) && cheaper(a, cand[0], limit)) return &cand[0];
         }
       }
       const int n = dubins_all(a, b, radius, &cand);
       for (int k = 0; k < n && cand[k].length() < limit && *checks < p.shortcut_checks; ++k) {
-        if (cost_of(a, cand[k]) >= limit) continue;
         ++*checks;
-        if (chain_free(a, cand[k].segments())) return &cand[k];
+        if (chain_free(a, cand[k].segments()) && cheaper(a, cand[k], limit)) return &cand[k];
       }
       return nullptr;
     };
@@ -431,20 +430,38 @@ struct HybridAStar::Impl {
     return ccost.penalty(x, y, c, s);
   }
 
-  // Clearance cost of a segment chain from `from` (sub-steps of at most 0.5 m, each charged at
-  // its midpoint) [m of extra length].
+  // Clearance cost of a segment chain from `from` (sub-steps of at most 0.8 m, as on the
+  // primitives, each charged at its midpoint) [m of extra length]; stops early once it exceeds
+  // `bound` (the caller only needs to know that it does).
   template <class Segs>
-  double chain_penalty(const Pose2D& from, const Segs& segs) const {
+  double chain_penalty(const Pose2D& from, const Segs& segs,
+                       double bound = std::numeric_limits<double>::infinity()) const {
     if (!ccost.enabled()) return 0.0;
     double total = 0.0;
     Pose2D q = from;
     for (const ArcSegment& sg : segs) {
       if (sg.length <= 0) continue;
-      const int n = std::max(1, static_cast<int>(std::ceil(sg.length / 0.5)));
+      const int n = std::max(1, static_cast<int>(std::ceil(sg.length / 0.8)));
       const double ds = sg.length / n;
+      // The heading advances by a fixed rotation per sub-step.
+      const double cd = std::cos(sg.kappa * ds), sd = std::sin(sg.kappa * ds);
+      const Pose2D m0 = propagate(q, sg.kappa, 0.5 * ds);
+      double c = std::cos(m0.yaw), s = std::sin(m0.yaw), x = m0.x, y = m0.y;
       for (int k = 0; k < n; ++k) {
-        const Pose2D m = propagate(q, sg.kappa, (k + 0.5) * ds);
-        total += ds * pen(m.x, m.y, std::cos(m.yaw), std::sin(m.yaw));
+        if (k > 0) {
+          if (std::abs(sg.kappa) < 1e-9) {
+            x += c * ds;
+            y += s * ds;
+          } else {
+            const double nc = c * cd - s * sd, ns = s * cd + c * sd;
+            x += (ns - s) / sg.kappa;
+            y -= (nc - c) / sg.kappa;
+            c = nc;
+            s = ns;
+          }
+        }
+        total += ds * pen(x, y, c, s);
+        if (total > bound) return total;
       }
       q = propagate(q, sg.kappa, sg.length);
     }
@@ -764,7 +781,9 @@ struct HybridAStar::Impl {
           if (cur.g + shots[k].length() >= best.cost) continue;
           ++res.dubins_shots;
           if (!chain_free(from, shots[k].segments())) continue;
-          const double cost = cur.g + shots[k].length() + chain_penalty(from, shots[k].segments());
+          const double base_cost = cur.g + shots[k].length();
+          const double cost =
+              base_cost + chain_penalty(from, shots[k].segments(), best.cost - base_cost);
           if (cost < best.cost) {
             if (best.node < 0)
               best_by = res.expansions +

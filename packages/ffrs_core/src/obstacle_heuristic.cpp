@@ -51,7 +51,7 @@ void ObstacleHeuristic::set_clearance_cost(double desired, double weight, double
 }
 
 float ObstacleHeuristic::cell_penalty(int idx) const {
-  if (penalty_.empty()) return 0.0f;
+  if (penalty_.empty() || penalty_[idx] == 0.0f) return 0.0f;
   const double x = map_->grid.origin().x + (idx % w_ + 0.5) * res_;
   const double y = map_->grid.origin().y + (idx / w_ + 0.5) * res_;
   const double z2 = end_zone_ * end_zone_;

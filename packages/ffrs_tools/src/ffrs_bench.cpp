@@ -14,6 +14,7 @@
 #include <map>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "ffrs_core/path_metrics.hpp"
 #include "ffrs_core/planner.hpp"
@@ -46,6 +47,92 @@ const char* bench_status(const ffrs::PlanResult& r) {
   }
 }
 
+// --reevaluate DIR: the metrics of another run's DIR/paths.csv and DIR/summary.csv (columns
+// id, status, time_ms; smoother_iterations when present) on this problem, with today's metric
+// definitions (e.g. the clearance of a run made before it was measured). Returns the exit code.
+int reevaluate(const std::string& dir, const ffrs::io::Problem& problem, const ffrs::GridMap& grid,
+               const ffrs::RobotModel& robot, double clearance_target) {
+  std::string err;
+  const auto paths = ffrs::io::read_paths_csv(dir + "/paths.csv", &err);
+  if (!paths) {
+    std::cerr << "ffrs_bench: " << err << "\n";
+    return 2;
+  }
+  std::map<int, const ffrs::Path*> by_id;
+  for (const auto& qp : *paths) by_id[qp.id] = &qp.path;
+  std::ifstream in(dir + "/summary.csv");
+  std::string line;
+  if (!in || !std::getline(in, line)) {
+    std::cerr << "ffrs_bench: cannot read " << dir << "/summary.csv\n";
+    return 2;
+  }
+  auto split = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::string cur;
+    bool quoted = false;
+    for (char c : l) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted) {
+        f.push_back(cur);
+        cur.clear();
+      } else {
+        cur += c;
+      }
+    }
+    f.push_back(cur);
+    return f;
+  };
+  const auto header = split(line);
+  auto col = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  };
+  const int c_id = col("id"), c_status = col("status"), c_time = col("time_ms"),
+            c_iter = col("smoother_iterations");
+  if (c_id < 0 || c_status < 0 || c_time < 0) {
+    std::cerr << "ffrs_bench: " << dir << "/summary.csv lacks id, status or time_ms\n";
+    return 2;
+  }
+  std::map<int, const ffrs::io::Query*> queries;
+  for (const auto& q : problem.queries) queries[q.id] = &q;
+  ffrs::RunAccumulator acc(robot.kappa_max, clearance_target);
+  std::vector<double> iterations;
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    if (static_cast<int>(f.size()) <= std::max({c_id, c_status, c_time})) continue;
+    const int id = std::atoi(f[c_id].c_str());
+    const double t = std::atof(f[c_time].c_str());
+    const auto q = queries.find(id);
+    const auto pth = by_id.find(id);
+    if (f[c_status] != "ok" || q == queries.end() || pth == by_id.end()) {
+      acc.add(nullptr, t);
+      continue;
+    }
+    const ffrs::PathEvaluation e = ffrs::evaluate_path(
+        grid, robot.footprint, robot.kappa_max, *pth->second, q->second->start, q->second->goal);
+    acc.add(&e, t);
+    if (c_iter >= 0 && c_iter < static_cast<int>(f.size()))
+      iterations.push_back(std::atof(f[c_iter].c_str()));
+  }
+  std::string table = ffrs::format_table1(acc.summary(), dir + " (re-evaluated)");
+  if (!iterations.empty()) {
+    const auto acted =
+        std::count_if(iterations.begin(), iterations.end(), [](double v) { return v > 0; });
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "smoother iterations median / mean          %.0f / %.1f; > 0 on %ld of %zu "
+                  "paths (%.1f %%)\n",
+                  ffrs::compute_stats(iterations).p50, ffrs::compute_stats(iterations).mean,
+                  static_cast<long>(acted), iterations.size(),
+                  100.0 * static_cast<double>(acted) / static_cast<double>(iterations.size()));
+    table += buf;
+  }
+  std::cout << table;
+  std::ofstream(dir + "/metrics_reevaluated.json")
+      << ffrs::summary_json(acc.summary(), dir + " (re-evaluated)") << "\n";
+  return 0;
+}
+
 std::string csv_escape(const std::string& s) {
   std::string o = "\"";
   for (char c : s) o += (c == '"') ? std::string("\"\"") : std::string(1, c);
@@ -69,8 +156,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"original", "original_wk1", "proposed"}));
   app.add_option("--threads", threads, "worker threads (one planner each)")
       ->check(CLI::Range(1, 64));
-  app.add_option("--out", out_dir, "output folder for paths.csv, summary.csv, metrics.json")
-      ->required();
+  std::string reeval_dir;
+  auto* out_opt =
+      app.add_option("--out", out_dir, "output folder for paths.csv, summary.csv, metrics.json");
+  app.add_option("--reevaluate", reeval_dir,
+                 "plan nothing: print the metrics of DIR/paths.csv and DIR/summary.csv (another "
+                 "run, another planner) on this problem with today's metric definitions")
+      ->excludes(out_opt);
   app.add_option("--limit", limit, "run only the first N queries");
   app.add_option("--time-budget", time_budget, "search time budget per query [s]");
   app.add_flag("--no-smooth", no_smooth, "skip the smoother (search path, validated)");
@@ -102,6 +194,12 @@ int main(int argc, char** argv) {
   params.smooth = !no_smooth;
   if (!ffrs::validate(params, &err)) {
     std::cerr << "ffrs_bench: bad parameters: " << err << "\n";
+    return 2;
+  }
+  if (!reeval_dir.empty())
+    return reevaluate(reeval_dir, *problem, ctx->grid, params.robot, params.search.clearance);
+  if (out_dir.empty()) {
+    std::cerr << "ffrs_bench: --out is required\n";
     return 2;
   }
   std::vector<ffrs::io::Query> queries = problem->queries;

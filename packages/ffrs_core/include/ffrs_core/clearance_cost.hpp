@@ -9,9 +9,9 @@
  * i.e. min over cells of max(|u| - L/2, |v| - W/2) minus the cell's half extent, with (u, v)
  * the cell centre in the rectangle's frame (so at a corner it is stricter than the Euclidean
  * distance). The cells taken are the blocked cells nearest (DistanceField::nearest_obstacle)
- * to the four cells around each sample of the outline (its corners and points at most 1 m
- * apart along each side). It is a cost term, not a collision test: collisions stay with
- * CollisionChecker.
+ * to the cells of samples of the outline (its corners and points at most 1 m apart along each
+ * side), so the estimate can be off by about a cell's half diagonal. It is a cost term, not a
+ * collision test: collisions stay with CollisionChecker.
  *
  * Cost (the form of Nav2 Smac's cost_penalty over an inflated costmap and of the distance cost
  * of Autoware's freespace planner): per metre driven at clearance c,
@@ -50,10 +50,10 @@ class ClearanceCost {
  private:
   std::shared_ptr<const MapContext> map_;
   double desired_, weight_;
-  double centre_offset_ = 0.0;   ///< [m] rectangle centre ahead of the rear axle
-  double circ_r_ = 0.0;          ///< [m] circumscribed radius of the rectangle
+  double centre_offset_ = 0.0;              ///< [m] rectangle centre ahead of the rear axle
+  double circ_r_ = 0.0;                     ///< [m] circumscribed radius of the rectangle
   double half_len_ = 0.0, half_wid_ = 0.0;  ///< [m] half extents of the rectangle
-  std::vector<Point2> outline_;  ///< samples of the outline in the rear-axle frame [m]
+  std::vector<Point2> outline_;             ///< samples of the outline in the rear-axle frame [m]
 };
 
 }  // namespace ffrs

@@ -90,7 +90,7 @@ struct SearchParams {
   /// A collision-free shot that pays clearance cost is kept at the latest after as many
   /// further expansions as it took to find it, and at least this many (then the search stops
   /// looking for a cheaper path).
-  int shot_patience = 2000;
+  int shot_patience = 500;
 };
 
 /// @brief Outcome of one search.

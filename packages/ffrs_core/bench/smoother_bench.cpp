@@ -51,9 +51,10 @@ int main(int argc, char** argv) {
     done = res.iterations;
   }
   std::sort(ms.begin(), ms.end());
-  std::printf("smoother: %d points, %d iterations accepted, direction_length %.1f m: median %.3f ms "
-              "(quartiles %.3f / %.3f) over %d runs\n",
-              static_cast<int>(path.size()), done, dir_len, ms[ms.size() / 2], ms[ms.size() / 4],
-              ms[3 * ms.size() / 4], reps);
+  std::printf(
+      "smoother: %d points, %d iterations accepted, direction_length %.1f m: median %.3f ms "
+      "(quartiles %.3f / %.3f) over %d runs\n",
+      static_cast<int>(path.size()), done, dir_len, ms[ms.size() / 2], ms[ms.size() / 4],
+      ms[3 * ms.size() / 4], reps);
   return 0;
 }

@@ -20,6 +20,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_processes import Procs  # noqa: E402  (start / stop_all of logged processes)
+
 FAILURES = []
 
 
@@ -29,27 +32,6 @@ def check(cond, msg):
         print("FAIL:", msg, flush=True)
     else:
         print("ok:", msg, flush=True)
-
-
-class Procs:
-    def __init__(self):
-        self.procs = []
-
-    def start(self, args, log):
-        p = subprocess.Popen(args, stdout=open(log, "w"), stderr=subprocess.STDOUT, text=True)
-        self.procs.append(p)
-        return p
-
-    def stop_all(self):
-        for p in self.procs:
-            if p.poll() is None:
-                p.send_signal(signal.SIGTERM)
-        for p in self.procs:
-            try:
-                p.wait(5)
-            except subprocess.TimeoutExpired:
-                p.kill()
-        self.procs = []
 
 
 def goal_to_status_ms(text):

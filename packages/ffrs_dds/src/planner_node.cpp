@@ -239,19 +239,20 @@ void PlannerNode::take_requests() {
   });
 }
 
+bool PlannerNode::superseded(const Request& rq) {
+  bool newer = false;
+  for (const Request& later : pending_) newer = newer || later.robot == rq.robot;
+  if (newer)
+    publish_status(rq.id, rq.robot, StatusCode::kSuperseded,
+                   "superseded by a newer request for robot '" + rq.robot + "'");
+  return newer;
+}
+
 void PlannerNode::serve_pending() {
   while (!pending_.empty()) {
     Request rq = pending_.front();
     pending_.pop_front();
-    // A newer pending request for the same robot supersedes this one.
-    bool superseded = false;
-    for (const Request& later : pending_) superseded = superseded || later.robot == rq.robot;
-    if (superseded) {
-      publish_status(rq.id, rq.robot, StatusCode::kSuperseded,
-                     "superseded by a newer request for robot '" + rq.robot + "'");
-      continue;
-    }
-    plan_one(rq);
+    if (!superseded(rq)) plan_one(rq);
   }
 }
 
@@ -264,11 +265,8 @@ dds_duration_t PlannerNode::hold_without_map() {
   while (!pending_.empty()) {
     Request rq = std::move(pending_.front());
     pending_.pop_front();
-    bool superseded = false;
-    for (const Request& later : pending_) superseded = superseded || later.robot == rq.robot;
-    if (superseded) {
-      publish_status(rq.id, rq.robot, StatusCode::kSuperseded,
-                     "superseded by a newer request for robot '" + rq.robot + "'");
+    if (superseded(rq)) {
+      continue;
     } else if (now - rq.received >= wait) {
       char why[64];
       std::snprintf(why, sizeof why, " (waited %.1f s)", cfg_.map_wait);

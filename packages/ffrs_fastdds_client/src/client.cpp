@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -27,23 +28,31 @@ constexpr double kGoalTolerance = 1e-3;       // [m]
 
 }  // namespace
 
+// The map of --map and the session on --domain; nullopt (the reason on `err`) when either
+// fails.
+static std::optional<ffrs::GridMap> load_map_and_session(const ClientOptions& o, Session* session,
+                                                         std::ostream& err) {
+  warn_if_no_profiles(err);
+  std::string error;
+  auto map = ffrs::io::load_map_yaml(o.map_yaml, &error);
+  if (!map) {
+    err << "error: cannot load map " << o.map_yaml << ": " << error << "\n";
+    return std::nullopt;
+  }
+  if (!session->init(o.domain, &error)) {
+    err << "error: " << error << "\n";
+    return std::nullopt;
+  }
+  return map;
+}
+
 int run_client(const ClientOptions& o, std::ostream& out, std::ostream& err) {
   const auto t_start = Clock::now();
   const auto deadline = after(t_start, o.timeout_s);
-  warn_if_no_profiles(err);
-
-  std::string error;
-  const auto map = ffrs::io::load_map_yaml(o.map_yaml, &error);
-  if (!map) {
-    err << "error: cannot load map " << o.map_yaml << ": " << error << "\n";
-    return kExitUsage;
-  }
-
   Session session;
-  if (!session.init(o.domain, &error)) {
-    err << "error: " << error << "\n";
-    return kExitUsage;
-  }
+  const auto map = load_map_and_session(o, &session, err);
+  if (!map) return kExitUsage;
+  std::string error;
   const std::string map_topic = dds_topic(o.prefix, "map");
   const std::string request_topic = dds_topic(o.prefix, "ffrs/plan_request");
   const std::string initialpose_topic = dds_topic(o.prefix, "initialpose");
@@ -222,18 +231,9 @@ int run_client(const ClientOptions& o, std::ostream& out, std::ostream& err) {
 }
 
 int run_map_server(const ClientOptions& o, std::ostream& out, std::ostream& err) {
-  warn_if_no_profiles(err);
-  std::string error;
-  const auto map = ffrs::io::load_map_yaml(o.map_yaml, &error);
-  if (!map) {
-    err << "error: cannot load map " << o.map_yaml << ": " << error << "\n";
-    return kExitUsage;
-  }
   Session session;
-  if (!session.init(o.domain, &error)) {
-    err << "error: " << error << "\n";
-    return kExitUsage;
-  }
+  const auto map = load_map_and_session(o, &session, err);
+  if (!map) return kExitUsage;
   const std::string map_topic = dds_topic(o.prefix, "map");
   fdds::DataWriter* w =
       session.writer(session.topic(map_topic, new nm::OccupancyGrid_PubSubType()), true, 1, true);

@@ -47,6 +47,21 @@ const char* bench_status(const ffrs::PlanResult& r) {
   }
 }
 
+// The table row of the smoother's accepted iterations per path ("" for none).
+std::string smoother_line(const std::vector<double>& iterations) {
+  if (iterations.empty()) return "";
+  const ffrs::Stats it = ffrs::compute_stats(iterations);
+  const auto acted =
+      std::count_if(iterations.begin(), iterations.end(), [](double v) { return v > 0; });
+  char line[160];
+  std::snprintf(line, sizeof line,
+                "smoother iterations median / mean          %.0f / %.1f; > 0 on %ld of %zu "
+                "paths (%.1f %%)\n",
+                it.p50, it.mean, static_cast<long>(acted), iterations.size(),
+                100.0 * static_cast<double>(acted) / static_cast<double>(iterations.size()));
+  return line;
+}
+
 // --reevaluate DIR: the metrics of another run's DIR/paths.csv and DIR/summary.csv (columns
 // id, status, time_ms; smoother_iterations when present) on this problem, with today's metric
 // definitions (e.g. the clearance of a run made before it was measured). Returns the exit code.
@@ -114,19 +129,8 @@ int reevaluate(const std::string& dir, const ffrs::io::Problem& problem, const f
     if (c_iter >= 0 && c_iter < static_cast<int>(f.size()))
       iterations.push_back(std::atof(f[c_iter].c_str()));
   }
-  std::string table = ffrs::format_table1(acc.summary(), dir + " (re-evaluated)");
-  if (!iterations.empty()) {
-    const auto acted =
-        std::count_if(iterations.begin(), iterations.end(), [](double v) { return v > 0; });
-    char buf[160];
-    std::snprintf(buf, sizeof buf,
-                  "smoother iterations median / mean          %.0f / %.1f; > 0 on %ld of %zu "
-                  "paths (%.1f %%)\n",
-                  ffrs::compute_stats(iterations).p50, ffrs::compute_stats(iterations).mean,
-                  static_cast<long>(acted), iterations.size(),
-                  100.0 * static_cast<double>(acted) / static_cast<double>(iterations.size()));
-    table += buf;
-  }
+  const std::string table =
+      ffrs::format_table1(acc.summary(), dir + " (re-evaluated)") + smoother_line(iterations);
   std::cout << table;
   std::ofstream(dir + "/metrics_reevaluated.json")
       << ffrs::summary_json(acc.summary(), dir + " (re-evaluated)") << "\n";
@@ -286,18 +290,7 @@ int main(int argc, char** argv) {
                             (params.fallback ? "" : " (no fallback)");
   std::ofstream(out_dir + "/metrics.json") << ffrs::summary_json(s, label) << "\n";
   std::string table = ffrs::format_table1(s, label);
-  if (!no_smooth && !iterations.empty()) {
-    const ffrs::Stats it = ffrs::compute_stats(iterations);
-    const auto acted =
-        std::count_if(iterations.begin(), iterations.end(), [](double v) { return v > 0; });
-    char line[160];
-    std::snprintf(line, sizeof line,
-                  "smoother iterations median / mean          %.0f / %.1f; > 0 on %ld of %zu "
-                  "paths (%.1f %%)\n",
-                  it.p50, it.mean, static_cast<long>(acted), iterations.size(),
-                  100.0 * static_cast<double>(acted) / static_cast<double>(iterations.size()));
-    table += line;
-  }
+  if (!no_smooth) table += smoother_line(iterations);
   std::ofstream(out_dir + "/table.txt") << table;
   std::cout << table;
   std::cout << "failures by status:";

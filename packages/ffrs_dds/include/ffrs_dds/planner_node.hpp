@@ -73,6 +73,9 @@ class PlannerNode {
   void take_goals();
   void take_requests();
   void serve_pending();
+  /// True (and the status published) when a newer pending request for the same robot
+  /// supersedes `rq`, which has left the queue.
+  bool superseded(const Request& rq);
   /// Without a map: answers the requests held longer than map_wait with no_map (and the
   /// superseded ones), keeps the rest. Returns the wait until the next one expires [ns], or
   /// DDS_INFINITY when none is held.

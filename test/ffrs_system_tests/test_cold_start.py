@@ -21,17 +21,8 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from test_processes import Procs  # noqa: E402  (start / stop_all of logged processes)
-
-FAILURES = []
-
-
-def check(cond, msg):
-    if not cond:
-        FAILURES.append(msg)
-        print("FAIL:", msg, flush=True)
-    else:
-        print("ok:", msg, flush=True)
+# logged processes, and check() recording into FAILURES
+from test_processes import FAILURES, Procs, check  # noqa: E402
 
 
 def goal_to_status_ms(text):

@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.16)
 project(ffrs_coordinator VERSION 0.1.0 LANGUAGES CXX)
 
-# DDS-free core of the fleet coordinator (issue 4): paired routes, following schedule, hose
+# DDS-free core of the fleet coordinator: paired routes, following schedule, hose
 # rollback and laid-hose checks. The coordinator node links this library.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -6,7 +6,7 @@
   <description>
     DDS-free core of the ffrs fleet coordinator: paired routes for the water-shooting and
     hose-extension robots, the following schedule, and the hose rollback manoeuvre with the laid
-    hose checked for length and bend radius (issue 4). Plain C++ on ffrs_core.
+    hose checked for length and bend radius. Plain C++ on ffrs_core.
   </description>
   <maintainer email="maintainers@ffrs.invalid">ffrs maintainers</maintainer>
   <license>Apache-2.0</license>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Fault tests with real processes on loopback (issue 6, part 3). CTest sets CYCLONEDDS_URI and
+"""Fault tests with real processes on loopback. CTest sets CYCLONEDDS_URI and
 FASTRTPS_DEFAULT_PROFILES_FILE to the loopback configurations; each part runs on its own domain
 id and topic prefix.
 
@@ -35,11 +35,11 @@ LENGTH, WIDTH, REAR = 3.0, 2.0, 0.5
 SLOW_START, SLOW_GOAL = (20.0, 10.0, 90.0), (262.0, 118.0, -90.0)
 # Search settings that make the planner slow (plain A*: weight 1, no escalation, no early Dubins
 # shots, fine bins). HOPELESS: 0.5 m primitives and steep steering penalties, about 10 s (10.1 s,
-# 1.7 M expansions, measured in session 7; without the penalties 4.1 s), far beyond the 1 s of CPU
+# 1.7 M expansions, measured on 2026-12-17; without the penalties 4.1 s), far beyond the 1 s of CPU
 # after which the test kills the planner. SLOW: solvable, about 1 s:
 # steep steering penalties that the heuristic does not see make plain A* expand about 86,000
-# states (0.75-0.98 s measured on the idle 2-core machine in session 7; without the penalties the
-# faster search of session 7 needed only 0.26-0.29 s, too short for the map update to land).
+# states (0.75-0.98 s measured on the idle 2-core machine on 2026-12-17; without the penalties the
+# faster search of 2026-12-17 needed only 0.26-0.29 s, too short for the map update to land).
 HOPELESS_SEARCH = """robot: {id: shooter}
 planner:
   search: {heuristic_weight: 1.0, max_heuristic_weight: 1.0, escalate_every: 100000000,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Load and limit tests of the planner process (issue 6, part 4), driven by ffrs_load (C++:
+"""Load and limit tests of the planner process, driven by ffrs_load (C++:
 Python processes could not send 50 requests per second). CTest sets the loopback DDS
 configurations.
 

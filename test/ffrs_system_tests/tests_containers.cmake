@@ -1,4 +1,4 @@
-# Containers (issue 5): the image's entry point run on the host against the host-built tools
+# Containers: the image's entry point run on the host against the host-built tools
 # (no podman; the end-to-end container test is scripts/test_containers.sh, a separate CI step).
 add_test(NAME containers_entrypoint
   COMMAND ${Python3_EXECUTABLE} ${FFRS_REPO}/docker/test/test_entrypoint.py

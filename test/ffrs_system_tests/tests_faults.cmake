@@ -1,4 +1,4 @@
-# Fault, load and limit tests (issue 6, parts 3-4). Domain ids 60-69.
+# Fault, load and limit tests. Domain ids 60-69.
 find_package(CLI11 REQUIRED)
 find_package(ffrs_io REQUIRED)
 add_executable(faults_probe faults_probe.cpp)

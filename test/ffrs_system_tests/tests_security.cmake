@@ -1,4 +1,4 @@
-# DDS Security (issue 6 part 1): secured planner, map publisher and coordinator with a keystore
+# DDS Security: secured planner, map publisher and coordinator with a keystore
 # made at test time by scripts/make_keystore.sh; unauthenticated, foreign-CA, unauthorised and
 # tampered participants are refused. Domain 50 (security's range: 50-59).
 add_test(NAME security

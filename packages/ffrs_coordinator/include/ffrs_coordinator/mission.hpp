@@ -1,6 +1,6 @@
 /**
  * @file mission.hpp
- * @brief Mission request, configuration and plan of the fleet coordinator (issue 4). The fields
+ * @brief Mission request, configuration and plan of the fleet coordinator. The fields
  *        map one to one onto ffrs_msgs/Mission, MissionStatus and Schedule (idl/ffrs_msgs/msg).
  */
 #pragma once

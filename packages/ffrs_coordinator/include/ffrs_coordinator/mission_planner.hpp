@@ -1,6 +1,6 @@
 /**
  * @file mission_planner.hpp
- * @brief Plans a whole FFRS operation (reference paper, Sections 1 and 3.1; issue 4): the
+ * @brief Plans a whole FFRS operation (reference paper, Sections 1 and 3.1): the
  *        water-shooting robot's route to its target, the hose-extension robot's route behind it,
  *        the following schedule, and the hose rollback from the target to the water source.
  *

@@ -402,6 +402,11 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
     const double spacing = params_.path_spacing / (1 << level);
     const int n = std::max(2, static_cast<int>(std::ceil(total / spacing - 1e-9)));
     if (level > 0 && n > kMaxPoints) break;
+    // The finer samplings are tried only within the request's time budget (the first always).
+    if (level > 0 && clock::now() >= deadline) {
+      first_failure += "; finer samplings skipped: time budget exhausted";
+      break;
+    }
     Path raw = sample_segments(start, segs, n);
     raw.front() = start;
     raw.back() = goal;

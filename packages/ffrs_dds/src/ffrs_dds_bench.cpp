@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
     nav_msgs_msg_dds__OccupancyGrid_ m;
     const std::string frame = "map";  // the message points into it
     ffrs::dds::grid_to_msg(*grid, frame, &storage, &m);
-    dds_write(map_w, &m);
+    ffrs::dds::check(dds_write(map_w, &m), "dds_write map");
     const dds_entity_t ws = dds_create_waitset(p.get());
     dds_waitset_attach(ws, dds_create_readcondition(st_r, DDS_ANY_STATE), 0);
     // Wait for the map to be accepted.
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
       r.start.pose = ffrs::dds::pose_to_msg(q.start);
       r.goal.pose = ffrs::dds::pose_to_msg(q.goal);
       const auto t0 = std::chrono::steady_clock::now();
-      dds_write(req_w, &r);
+      ffrs::dds::check(dds_write(req_w, &r), "dds_write plan_request");
       if (!wait_for(id, &st, &name, 30)) {
         ++lost;
         continue;

@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
     nav_msgs_msg_dds__OccupancyGrid_ m;
     const std::string frame = "map";  // the message points into it: it must outlive the write
     ffrs::dds::grid_to_msg(*grid, frame, &storage, &m);
-    dds_write(map_w, &m);
+    ffrs::dds::check(dds_write(map_w, &m), "dds_write map");
     const Answer* a = statuses.wait("map", 20);
     if (!a || a->name != "accepted")
       throw ffrs::dds::DdsError("map not accepted: " +

@@ -44,6 +44,8 @@ const char* to_string(StatusCode c) {
       return "bad_map";
     case StatusCode::kAccepted:
       return "accepted";
+    case StatusCode::kWriteFailed:
+      return "write_failed";
   }
   return "?";
 }
@@ -363,7 +365,7 @@ void PlannerNode::plan_one(const Request& rq) {
       path_to_msg(r.path, cfg_.frame_id.c_str(), sec, nsec, &storage, &msg);
       const dds_return_t rc = dds_write(plan_writer_, &msg);
       if (rc < 0) {
-        publish_status(rq.id, rq.robot, StatusCode::kInvalidInput,
+        publish_status(rq.id, rq.robot, StatusCode::kWriteFailed,
                        std::string("writing the path failed: ") + dds_strretcode(rc), &r);
         return;
       }

@@ -317,7 +317,9 @@ void CoordinatorNode::restore_state() {
     return;
   }
   published_ = std::move(*p);
-  publish_plan(*published_);
+  const std::string failed = publish_plan(*published_);
+  if (!failed.empty())
+    std::fprintf(stderr, "ffrs_coordinator: republishing the restored plan: %s\n", failed.c_str());
   if (published_->current) current_mission_ = published_->mission_id;
   publish_status(published_->mission_id,
                  published_->current ? MissionState::kPlanned : MissionState::kSuperseded,
@@ -331,17 +333,19 @@ void CoordinatorNode::save_state() {
     std::fprintf(stderr, "ffrs_coordinator: state not saved: %s\n", err.c_str());
 }
 
-void CoordinatorNode::publish_plan(const PublishedPlan& p) {
-  auto write_path = [&](dds_entity_t w, const Path& path) {
+std::string CoordinatorNode::publish_plan(const PublishedPlan& p) {
+  std::string failed;  // the first write that failed, with DDS's reason
+  auto write_path = [&](dds_entity_t w, const Path& path, const char* what) {
     std::vector<geometry_msgs_msg_dds__PoseStamped_> storage;
     nav_msgs_msg_dds__Path_ msg;
     dds::path_to_msg(path, cfg_.frame_id.c_str(), p.sec, p.nanosec, &storage, &msg);
-    dds_write(w, &msg);
+    const dds_return_t rc = dds_write(w, &msg);
+    if (rc < 0 && failed.empty()) failed = std::string(what) + ": " + dds_strretcode(rc);
   };
-  write_path(shooter_plan_w_, p.shooter);
-  write_path(hose_plan_w_, p.hose);
-  write_path(rollback_w_, p.rollback);
-  write_path(laid_w_, p.laid_hose);
+  write_path(shooter_plan_w_, p.shooter, "shooter route");
+  write_path(hose_plan_w_, p.hose, "hose robot route");
+  write_path(rollback_w_, p.rollback, "rollback");
+  write_path(laid_w_, p.laid_hose, "laid hose");
   std::vector<ffrs_msgs_msg_dds__ScheduleSample_> samples;
   for (const auto& s : p.schedule) samples.push_back({s.t, s.s_shooter, s.s_hose, s.gap});
   ffrs_msgs_msg_dds__Schedule_ sch{};
@@ -353,7 +357,9 @@ void CoordinatorNode::publish_plan(const PublishedPlan& p) {
   sch.samples._buffer = samples.data();
   sch.samples._length = sch.samples._maximum = static_cast<uint32_t>(samples.size());
   sch.samples._release = false;
-  dds_write(schedule_w_, &sch);
+  const dds_return_t rc = dds_write(schedule_w_, &sch);
+  if (rc < 0 && failed.empty()) failed = std::string("schedule: ") + dds_strretcode(rc);
+  return failed;
 }
 
 int CoordinatorNode::run() {
@@ -559,8 +565,14 @@ void CoordinatorNode::handle_mission(const void* msg) {
   // State first: a crash right after publishing must not leave robots with a plan that the
   // restarted coordinator does not know.
   save_state();
-  publish_plan(*published_);
+  const std::string failed = publish_plan(*published_);
   current_mission_ = id;
+  if (!failed.empty()) {
+    // The robots may hold part of the plan: say so rather than report it planned.
+    publish_status(id, MissionState::kRejected, "writing the plan failed (" + failed + ")",
+                   &*published_);
+    return;
+  }
   publish_status(id, MissionState::kPlanned, "", &*published_);
 }
 
@@ -580,7 +592,8 @@ void CoordinatorNode::publish_status(const std::string& id, MissionState state,
     st.rollback_length = plan->rollback_length;
     st.hose_used = plan->hose_used;
   }
-  dds_write(status_w_, &st);
+  const dds_return_t rc = dds_write(status_w_, &st);
+  if (rc < 0) std::fprintf(stderr, "ffrs_coordinator: writing a status: %s\n", dds_strretcode(rc));
   std::fprintf(stderr, "ffrs_coordinator: [%s] %s%s%s\n", id.c_str(), coordinator::to_string(state),
                reason.empty() ? "" : ": ", reason.c_str());
 }

@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
                                       ros_topic(prefix, topic), ffrs::dds::Profile::kPose);
       if (!ffrs::dds::wait_for_readers(w, 1, timeout)) return false;
       auto m = ffrs::dds::pose_stamped_now(pose, "map");
-      dds_write(w, &m);
+      ffrs::dds::check(dds_write(w, &m), "dds_write pose");
       return dds_wait_for_acks(w, DDS_SECS(timeout)) == 0;
     };
     if (!shooter_s.empty() && !send_pose("shooter/pose", shooter)) return 3;
@@ -228,7 +228,7 @@ int main(int argc, char** argv) {
       }
     }
     const auto t0 = std::chrono::steady_clock::now();
-    dds_write(w, &m);
+    ffrs::dds::check(dds_write(w, &m), "dds_write mission");
     const auto end = t0 + std::chrono::duration<double>(timeout);
     while (std::chrono::steady_clock::now() < end) {
       int final_state = -1;

@@ -43,6 +43,7 @@ enum class StatusCode : std::uint8_t {
   kNoMap = 10,
   kBadMap = 11,
   kAccepted = 12,
+  kWriteFailed = 13,  ///< the path could not be written to DDS (nothing was published)
 };
 const char* to_string(StatusCode c);
 StatusCode status_code(PlanStatus s);

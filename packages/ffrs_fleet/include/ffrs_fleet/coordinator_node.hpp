@@ -100,7 +100,8 @@ class CoordinatorNode {
   void handle_mission(const void* mission_msg);
   void publish_status(const std::string& id, coordinator::MissionState state,
                       const std::string& reason, const PublishedPlan* plan = nullptr);
-  void publish_plan(const PublishedPlan& plan);
+  /// Writes the plan set; "" when every write succeeded, else the first failed one and why.
+  std::string publish_plan(const PublishedPlan& plan);
   void save_state();
   void restore_state();
   bool newer_mission_waiting();

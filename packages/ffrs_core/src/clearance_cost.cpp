@@ -42,14 +42,12 @@ double ClearanceCost::clearance(double x, double y, double c, double s) const {
     // to the sample itself).
     const int i = std::clamp(g.cell_x(px), 0, g.width() - 1);
     const int j = std::clamp(g.cell_y(py), 0, g.height() - 1);
-    {
-      const Point2 o = map_->distance.nearest_obstacle(i, j);
-      // The margin by which the rectangle could grow on every side before it meets the cell
-      // (the clearance metric grows the rectangle, so this is its notion of distance).
-      const double u = std::abs((o.x - cx) * c + (o.y - cy) * s) - half_len_ - hp;
-      const double v = std::abs(-(o.x - cx) * s + (o.y - cy) * c) - half_wid_ - hp;
-      best = std::min(best, std::max(u, v));
-    }
+    const Point2 o = map_->distance.nearest_obstacle(i, j);
+    // The margin by which the rectangle could grow on every side before it meets the cell (the
+    // clearance metric grows the rectangle, so this is its notion of distance).
+    const double u = std::abs((o.x - cx) * c + (o.y - cy) * s) - half_len_ - hp;
+    const double v = std::abs(-(o.x - cx) * s + (o.y - cy) * c) - half_wid_ - hp;
+    best = std::min(best, std::max(u, v));
   }
   return std::max(best, 0.0);
 }
@@ -62,9 +60,10 @@ double ClearanceCost::penalty_of(double clearance) const {
 
 double ClearanceCost::penalty(double x, double y, double c, double s) const {
   if (!enabled()) return 0.0;
-  // Far from obstacles: the circumscribed circle is clear by the desired clearance (the cell
-  // value counts from the cell centre, at most 0.71 cells from the rectangle's centre, to the
-  // nearest blocked cell's centre, half a cell from its edge).
+  // Far from obstacles: the rectangle's circumscribed circle is clear by the desired clearance
+  // (the cell value counts from the cell centre, up to 0.71 cells from the rectangle's centre, to
+  // the nearest blocked cell's centre, half a cell from its edge). A shortcut, not a bound: a
+  // cell just beyond the grown rectangle's corner can be missed, where the cost would be small.
   const GridMap& g = map_->grid;
   const double cx = x + centre_offset_ * c, cy = y + centre_offset_ * s;
   const double room =

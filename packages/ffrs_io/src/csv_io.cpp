@@ -237,6 +237,50 @@ std::optional<ffrs::Path> read_path_csv(std::istream& in, const std::string& sou
   }
 }
 
+std::optional<std::vector<BenchSummaryRow>> read_bench_summary(const std::string& csv_path,
+                                                               std::string* error) {
+  std::ifstream in(csv_path);
+  auto none = [&](std::string msg) -> std::optional<std::vector<BenchSummaryRow>> {
+    fail(error, csv_path + ": " + std::move(msg));
+    return std::nullopt;
+  };
+  if (!in) return none("cannot open");
+  std::string line;
+  if (!detail::read_line(in, &line)) return none("empty file");
+  const auto header = detail::split_csv(line);
+  auto col = [&](std::string_view name) {
+    for (std::size_t k = 0; k < header.size(); ++k)
+      if (header[k] == name) return static_cast<int>(k);
+    return -1;
+  };
+  const int c_id = col("id"), c_status = col("status"), c_time = col("time_ms"),
+            c_len = col("length_m"), c_iter = col("smoother_iterations");
+  if (c_id != 0 || c_status != 1 || c_time < 0)
+    return none("not a summary.csv (header must start with id,status and have time_ms)");
+  std::vector<BenchSummaryRow> rows;
+  int line_no = 1;
+  while (detail::read_line(in, &line)) {
+    ++line_no;
+    if (detail::skippable_line(line)) continue;
+    const auto f = detail::split_csv(line);
+    const std::string at = "line " + std::to_string(line_no) + ": ";
+    BenchSummaryRow r;
+    if (static_cast<int>(f.size()) <= std::max(c_status, c_time) ||
+        !detail::parse_int(f[c_id], &r.id) || !detail::parse_finite_double(f[c_time], &r.time_ms))
+      return none(at + "expected id,status,time_ms");
+    r.status = std::string(f[c_status]);
+    if (c_len >= 0 && c_len < static_cast<int>(f.size()) && !f[c_len].empty() &&
+        !detail::parse_finite_double(f[c_len], &r.length_m))
+      return none(at + "bad length_m");
+    if (c_iter >= 0 && c_iter < static_cast<int>(f.size()) &&
+        !detail::parse_int(f[c_iter], &r.smoother_iterations))
+      return none(at + "bad smoother_iterations");
+    rows.push_back(std::move(r));
+  }
+  if (in.bad()) return none("read error");
+  return rows;
+}
+
 std::optional<ffrs::Path> read_path_csv(const std::string& csv_path, std::string* error) {
   std::ifstream in(csv_path);
   if (!in) {

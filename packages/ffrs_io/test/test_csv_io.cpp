@@ -168,5 +168,34 @@ TEST(PathCsv, FileVariantsAndErrors) {
   EXPECT_NE(err.find("cannot open"), std::string::npos) << err;
 }
 
+TEST(BenchSummary, ColumnsByNameOptionalOnesAndErrors) {
+  const auto dir = scratch_dir();
+  std::string err;
+  write_file(dir / "s.csv",
+             "id,status,time_ms,planner_status,source,length_m,smoother_iterations,reason\n"
+             "0,ok,1.5,ok,smoothed,120.25,7,\"a, b\"\n3,no_path,9,no_path,none,0.000,0,\"x\"\n");
+  auto rows = read_bench_summary((dir / "s.csv").string(), &err);
+  ASSERT_TRUE(rows) << err;
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_EQ((*rows)[0].id, 0);
+  EXPECT_EQ((*rows)[0].status, "ok");
+  EXPECT_DOUBLE_EQ((*rows)[0].time_ms, 1.5);
+  EXPECT_DOUBLE_EQ((*rows)[0].length_m, 120.25);
+  EXPECT_EQ((*rows)[0].smoother_iterations, 7);
+  EXPECT_EQ((*rows)[1].status, "no_path");
+  // Another planner's minimal file (the bench README's three columns).
+  write_file(dir / "peer.csv", "id,status,time_ms\n5,ok,8.0\n");
+  rows = read_bench_summary((dir / "peer.csv").string(), &err);
+  ASSERT_TRUE(rows) << err;
+  EXPECT_DOUBLE_EQ((*rows)[0].length_m, 0.0);
+  EXPECT_EQ((*rows)[0].smoother_iterations, -1);
+  write_file(dir / "bad.csv", "id,status,time_ms\n5,ok,fast\n");
+  EXPECT_FALSE(read_bench_summary((dir / "bad.csv").string(), &err));
+  EXPECT_NE(err.find("line 2"), std::string::npos) << err;
+  write_file(dir / "hdr.csv", "status,id,time_ms\n");
+  EXPECT_FALSE(read_bench_summary((dir / "hdr.csv").string(), &err));
+  EXPECT_FALSE(read_bench_summary((dir / "absent.csv").string(), &err));
+}
+
 }  // namespace
 }  // namespace ffrs::io

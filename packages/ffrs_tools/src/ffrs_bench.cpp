@@ -62,9 +62,10 @@ std::string smoother_line(const std::vector<double>& iterations) {
   return line;
 }
 
-// --reevaluate DIR: the metrics of another run's DIR/paths.csv and DIR/summary.csv (columns
-// id, status, time_ms; smoother_iterations when present) on this problem, with today's metric
-// definitions (e.g. the clearance of a run made before it was measured). Returns the exit code.
+// --reevaluate DIR: the metrics of another run's DIR/paths.csv and DIR/summary.csv
+// (ffrs_io::read_bench_summary: id, status, time_ms; smoother_iterations when present) on this
+// problem, with today's metric definitions (e.g. the clearance of a run made before it was
+// measured). Returns the exit code.
 int reevaluate(const std::string& dir, const ffrs::io::Problem& problem, const ffrs::GridMap& grid,
                const ffrs::RobotModel& robot, double clearance_target) {
   std::string err;
@@ -75,59 +76,26 @@ int reevaluate(const std::string& dir, const ffrs::io::Problem& problem, const f
   }
   std::map<int, const ffrs::Path*> by_id;
   for (const auto& qp : *paths) by_id[qp.id] = &qp.path;
-  std::ifstream in(dir + "/summary.csv");
-  std::string line;
-  if (!in || !std::getline(in, line)) {
-    std::cerr << "ffrs_bench: cannot read " << dir << "/summary.csv\n";
-    return 2;
-  }
-  auto split = [](const std::string& l) {
-    std::vector<std::string> f;
-    std::string cur;
-    bool quoted = false;
-    for (char c : l) {
-      if (c == '"') quoted = !quoted;
-      if (c == ',' && !quoted) {
-        f.push_back(cur);
-        cur.clear();
-      } else {
-        cur += c;
-      }
-    }
-    f.push_back(cur);
-    return f;
-  };
-  const auto header = split(line);
-  auto col = [&](const char* name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
-  };
-  const int c_id = col("id"), c_status = col("status"), c_time = col("time_ms"),
-            c_iter = col("smoother_iterations");
-  if (c_id < 0 || c_status < 0 || c_time < 0) {
-    std::cerr << "ffrs_bench: " << dir << "/summary.csv lacks id, status or time_ms\n";
+  const auto rows = ffrs::io::read_bench_summary(dir + "/summary.csv", &err);
+  if (!rows) {
+    std::cerr << "ffrs_bench: " << err << "\n";
     return 2;
   }
   std::map<int, const ffrs::io::Query*> queries;
   for (const auto& q : problem.queries) queries[q.id] = &q;
   ffrs::RunAccumulator acc(robot.kappa_max, clearance_target);
   std::vector<double> iterations;
-  while (std::getline(in, line)) {
-    const auto f = split(line);
-    if (static_cast<int>(f.size()) <= std::max({c_id, c_status, c_time})) continue;
-    const int id = std::atoi(f[c_id].c_str());
-    const double t = std::atof(f[c_time].c_str());
-    const auto q = queries.find(id);
-    const auto pth = by_id.find(id);
-    if (f[c_status] != "ok" || q == queries.end() || pth == by_id.end()) {
-      acc.add(nullptr, t);
+  for (const auto& row : *rows) {
+    const auto q = queries.find(row.id);
+    const auto pth = by_id.find(row.id);
+    if (row.status != "ok" || q == queries.end() || pth == by_id.end()) {
+      acc.add(nullptr, row.time_ms);
       continue;
     }
     const ffrs::PathEvaluation e = ffrs::evaluate_path(
         grid, robot.footprint, robot.kappa_max, *pth->second, q->second->start, q->second->goal);
-    acc.add(&e, t);
-    if (c_iter >= 0 && c_iter < static_cast<int>(f.size()))
-      iterations.push_back(std::atof(f[c_iter].c_str()));
+    acc.add(&e, row.time_ms);
+    if (row.smoother_iterations >= 0) iterations.push_back(row.smoother_iterations);
   }
   const std::string table =
       ffrs::format_table1(acc.summary(), dir + " (re-evaluated)") + smoother_line(iterations);

@@ -10,50 +10,13 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
 
 #include "ffrs_core/dubins.hpp"
 #include "ffrs_core/reachability_certificate.hpp"
+#include "ffrs_io/csv_io.hpp"
 #include "ffrs_io/map_io.hpp"
 #include "ffrs_io/problem_io.hpp"
 #include "tool_common.hpp"
-
-namespace {
-
-/// id -> (status, length_m) from an ffrs_bench summary.csv.
-bool read_summary(const std::string& path, std::map<int, std::pair<std::string, double>>* out,
-                  std::string* err) {
-  std::ifstream in(path);
-  if (!in) {
-    *err = "cannot read " + path;
-    return false;
-  }
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("id,status", 0) != 0) {
-    *err = path + ": not a summary.csv (header must start with id,status)";
-    return false;
-  }
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string id, status, time_ms, planner_status, source, length;
-    std::getline(ss, id, ',');
-    std::getline(ss, status, ',');
-    std::getline(ss, time_ms, ',');
-    std::getline(ss, planner_status, ',');
-    std::getline(ss, source, ',');
-    std::getline(ss, length, ',');
-    try {
-      (*out)[std::stoi(id)] = {status, length.empty() ? 0.0 : std::stod(length)};
-    } catch (const std::exception&) {
-      *err = path + ": bad row: " + line;
-      return false;
-    }
-  }
-  return true;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"ffrs_certify: prove failed benchmark queries infeasible, bound solved lengths"};
@@ -93,11 +56,13 @@ int main(int argc, char** argv) {
   const ffrs::io::Problem* problem = &loaded->problem;
   const std::shared_ptr<const ffrs::MapContext> ctx = loaded->map;
   std::string err;
-  std::map<int, std::pair<std::string, double>> summary;
-  if (!read_summary(run_dir + "/summary.csv", &summary, &err)) {
+  std::map<int, std::pair<std::string, double>> summary;  // id -> (status, length_m)
+  const auto rows = ffrs::io::read_bench_summary(run_dir + "/summary.csv", &err);
+  if (!rows) {
     std::cerr << "ffrs_certify: " << err << "\n";
     return 2;
   }
+  for (const auto& r : *rows) summary[r.id] = {r.status, r.length_m};
   // Relaxations: each admits every path of the problem, so a proof for them is a proof for it.
   ffrs::RobotModel robot = problem->robot;
   robot.footprint.length -= 2.0 * shrink;

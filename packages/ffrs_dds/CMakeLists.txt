@@ -41,7 +41,8 @@ target_link_libraries(ffrs_dds
 target_link_libraries(ffrs_dds PUBLIC ${FFRS_YAML})
 ffrs_warnings(ffrs_dds)
 
-foreach(tool ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench ffrs_load ffrs_zones)
+foreach(tool ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench ffrs_load ffrs_zones
+    ffrs_topics)
   add_executable(${tool} src/${tool}.cpp)
   target_link_libraries(${tool} PRIVATE ffrs_dds ffrs_io::ffrs_io CLI11::CLI11)
   ffrs_warnings(${tool})
@@ -49,6 +50,7 @@ foreach(tool ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench ffrs_l
 endforeach()
 
 install(TARGETS ffrs_planner ffrs_map_pub ffrs_goal ffrs_echo ffrs_dds_bench ffrs_load ffrs_zones
+  ffrs_topics
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # ---- install + exported CMake package (find_package(ffrs_dds) -> ffrs_dds::ffrs_dds); OpenSSL
 # is private but the static library's users link it.

@@ -42,6 +42,12 @@ add_test(NAME planner_processes
     --work ${CMAKE_CURRENT_BINARY_DIR}/processes --domain 42)
 set_tests_properties(planner_processes PROPERTIES ENVIRONMENT "${FFRS_ENV}" TIMEOUT 300)
 
+# The README's topic table is the code's (ffrs_topics): names, DDS types and QoS.
+add_test(NAME topic_table
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_topic_table.py
+    --dds-bin ${FFRS_DDS_BIN} --readme ${FFRS_REPO}/README.md)
+set_tests_properties(topic_table PROPERTIES TIMEOUT 60)
+
 add_test(NAME coordinator_mission
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_mission.py
     --bin ${FFRS_FLEET_BIN} --dds-bin ${FFRS_DDS_BIN} --repo ${FFRS_REPO}

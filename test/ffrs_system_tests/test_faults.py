@@ -27,6 +27,8 @@ import subprocess
 import sys
 import time
 
+import ffrs_topic_table
+
 FAILURES = []
 
 # Footprint of the default robot (config/planner.yaml): rear-axle poses.
@@ -326,7 +328,11 @@ def probe_once(a, dom, prefix, log, procs, duration=15):
     return read_probe(os.path.join(a.work, log))
 
 
-PLAN_TOPICS = ["shooter/plan", "hose/plan", "hose/rollback_plan", "hose/laid_hose", "schedule"]
+def plan_topics(a):
+    """The coordinator's five latched outputs as faults_probe labels them: the four route
+    topics by name (from the topic table), and its schedule line."""
+    t = a.topics
+    return [t.shooter_plan, t.hose_plan, t.hose_rollback_plan, t.hose_laid_hose, "schedule"]
 
 
 def coordinator_with_state(a, procs, name, prefix):
@@ -363,7 +369,7 @@ def part_coordinator(a, procs):
     check(r.returncode == 0 and "state: planned" in r.stdout, "mission m1 planned")
     check(os.path.exists(state), "state file written after the plan")
     before, _ = probe_once(a, dom, prefix, "probe_before.log", procs)
-    check(all(len(before.get(t, [])) == 1 for t in PLAN_TOPICS),
+    check(all(len(before.get(t, [])) == 1 for t in plan_topics(a)),
           f"a late robot receives all 5 plans before any restart ({sorted(before)})")
     check(before.get("schedule", [("", "", "", "")])[0][3] == "m1", "the schedule is mission m1's")
     # A robot that stays up across both restarts: records everything published.
@@ -377,7 +383,7 @@ def part_coordinator(a, procs):
             check(rc == 0, "coordinator exits cleanly on SIGTERM")
         coord = procs.start(coord_args, "coord_coordinator.log", "a")
         after, statuses = probe_once(a, dom, prefix, f"probe_after_{how}.log", procs)
-        same = all(after.get(t) == before.get(t) for t in PLAN_TOPICS)
+        same = all(after.get(t) == before.get(t) for t in plan_topics(a))
         check(same, f"after a {how} restart a late robot receives the same plans, bit for bit "
                     f"(time stamps and content hashes)")
         if not same:
@@ -394,10 +400,10 @@ def part_coordinator(a, procs):
     watcher.send_signal(signal.SIGTERM)
     watcher.wait(10)
     seen, _ = read_probe(os.path.join(a.work, "probe_watch.log"))
-    distinct = {t: sorted(set(seen.get(t, []))) for t in PLAN_TOPICS}
+    distinct = {t: sorted(set(seen.get(t, []))) for t in plan_topics(a)}
     check(all(v == before.get(t) for t, v in distinct.items()),
           "a robot up across both restarts never receives a plan other than m1's "
-          f"({ {t: len(seen.get(t, [])) for t in PLAN_TOPICS} } samples, all identical)")
+          f"({ {t: len(seen.get(t, [])) for t in plan_topics(a)} } samples, all identical)")
     # A newer mission still supersedes the restored one and is planned normally.
     r = subprocess.run(mission[:-6] + ["--id", "m2", "--target", "100,15,0", "--source", "10,5"],
                        capture_output=True, text=True)
@@ -680,6 +686,7 @@ def main():
     os.makedirs(a.work, exist_ok=True)
     for var in ("CYCLONEDDS_URI", "FASTRTPS_DEFAULT_PROFILES_FILE"):
         check(var in os.environ, f"{var} is set (loopback only)")
+    a.topics = ffrs_topic_table.load(a.dds_bin)
     procs = Procs(a.work)
     try:
         {"planner_kill": part_planner_kill, "coordinator": part_coordinator,

@@ -29,6 +29,8 @@ import sys
 import threading
 import time
 
+import ffrs_topic_table
+
 FAILURES = []
 
 
@@ -140,6 +142,7 @@ def main():
         setattr(a, k, os.path.abspath(getattr(a, k)))
     os.makedirs(a.work, exist_ok=True)
     dds = lambda n: os.path.join(a.dds_bin, n)
+    T = ffrs_topic_table.load(a.dds_bin)
     fleet = lambda n: os.path.join(a.fleet_bin, n)
     log = lambda n: os.path.join(a.work, n)
     dom = str(a.domain)
@@ -230,13 +233,20 @@ def main():
         check("foreign-c" not in open(planner_log).read(), "(c) planner logged nothing for it")
         hq_still_planned("(c)")
         # A foreign-CA peer that keeps trying for 20 s: Cyclone reports each failed handshake
-        # (about one a second); the planner's log shows the first 3, then one per 30 s.
-        before = open(planner_log).read().count("handshake")
+        # (about one a second); the planner's log shows the first 3 of each kind of message
+        # (hex digits ignored; a handshake fails as a request or as a reply, which side depends
+        # on the participants' GUIDs), then one per 30 s.
+        before = len(open(planner_log).read().splitlines())
         rc, out, err, _ = goal(sec(foreign, "hq"), "foreign-long", timeout=20)
         time.sleep(0.5)
-        shown = open(planner_log).read().count("handshake") - before
-        check(rc == 3 and 0 <= shown <= 4,
-              f"(c) a foreign-CA peer for 20 s costs at most 4 log lines ({shown} shown)")
+        lines = [ln for ln in open(planner_log).read().splitlines()[before:] if "handshake" in ln]
+        kinds = {}
+        for ln in lines:
+            k = re.sub(r"[0-9a-fA-F]+", "#", ln)
+            kinds[k] = kinds.get(k, 0) + 1
+        check(rc == 3 and all(n <= 4 for n in kinds.values()),
+              f"(c) a foreign-CA peer for 20 s costs at most 4 log lines per kind of message "
+              f"({len(lines)} lines, {sorted(kinds.values())} per kind)")
         # A foreign certificate in our keystore (our CAs): refused locally, naming the file.
         mixed = os.path.join(a.work, "mixed")
         shutil.rmtree(mixed, ignore_errors=True)
@@ -250,10 +260,10 @@ def main():
 
         # (d) a robot identity may read statuses but not publish plan requests or goals.
         rc, out, err, _ = goal(sec(ks, "shooter"), "shooter-d", timeout=10)
-        check(rc == 1 and "Not Allowed By Security" in err and "plan_request" in err,
+        check(rc == 1 and "Not Allowed By Security" in err and T.plan_request in err,
               f"(d) shooter's plan request writer refused: {err.strip()}")
         rc, out, err, _ = goal(sec(ks, "shooter") + ["--goal-pose"], "shooter-d2", timeout=10)
-        check(rc == 1 and "Not Allowed By Security" in err and "goal_pose" in err,
+        check(rc == 1 and "Not Allowed By Security" in err and T.goal_pose in err,
               f"(d) shooter's goal_pose writer refused: {err.strip()}")
         check("shooter-d" not in open(planner_log).read(), "(d) planner logged nothing for it")
         hq_still_planned("(d)")
@@ -317,18 +327,18 @@ def main():
             return run([a.probe, "--domain", dom, "--prefix", prefix, "--forge", topic,
                         "--forge-type", kind] + sec(ks, identity), timeout=30)
         for identity, topic, kind, why in (
-                ("hose", "initialpose", "posecov", "a robot moving the planner's robot pose"),
-                ("hose", "shooter/pose", "pose", "a robot publishing another robot's pose"),
-                ("planner", "shooter/plan", "path", "the planner forging a coordinator route"),
-                ("planner", "hose/laid_hose", "path", "the planner forging the laid hose"),
-                ("coordinator", "plan", "path", "the coordinator writing the planner's plan"),
-                ("shooter", "shooter/plan", "path", "a robot writing its own route"),
-                ("shooter", "map", "path", "a robot writing the map")):
+                ("hose", T.initialpose, "posecov", "a robot moving the planner's robot pose"),
+                ("hose", T.shooter_pose, "pose", "a robot publishing another robot's pose"),
+                ("planner", T.shooter_plan, "path", "the planner forging a coordinator route"),
+                ("planner", T.hose_laid_hose, "path", "the planner forging the laid hose"),
+                ("coordinator", T.plan, "path", "the coordinator writing the planner's plan"),
+                ("shooter", T.shooter_plan, "path", "a robot writing its own route"),
+                ("shooter", T.map, "path", "a robot writing the map")):
             rc, out, err, _ = forge(identity, topic, kind)
             check(rc == 4 and "refused" in out and "Not Allowed By Security" in out,
                   f"(f) {why} ({identity} -> rt/{prefix}{topic}) refused: {out.strip()[-160:]}")
-        for identity, topic, kind in (("hose", "hose/pose", "pose"), ("hq", "initialpose", "posecov"),
-                                      ("coordinator", "shooter/plan", "path")):
+        for identity, topic, kind in (("hose", T.hose_pose, "pose"), ("hq", T.initialpose, "posecov"),
+                                      ("coordinator", T.shooter_plan, "path")):
             rc, out, err, _ = forge(identity, topic, kind)
             check(rc == 0 and "written" in out,
                   f"(f) {identity} may write rt/{prefix}{topic} ({out.strip()[-160:]} {err.strip()[-160:]})")
@@ -342,7 +352,7 @@ def main():
         print(out, err)
         check(rc == 0 and "state: planned" in out, "hq's mission planned by the secured coordinator")
         rc, out, err, _ = run(mission + sec(ks, "hose") + ["--id", "m-hose", "--timeout", "10"])
-        check(rc == 1 and "Not Allowed By Security" in err and "ffrs/mission" in err,
+        check(rc == 1 and "Not Allowed By Security" in err and T.mission in err,
               f"hose robot's mission writer refused: {err.strip()}")
         rc, out, err, _ = run(mission + ["--id", "m-open", "--timeout", "5"])
         check(rc == 3 and "timeout" in out, f"unsecured mission gets no status (rc={rc})")

@@ -32,6 +32,8 @@ import subprocess
 import sys
 import time
 
+import ffrs_topic_table
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import test_faults as tf  # noqa: E402  (map files, path checks, processes)
 
@@ -165,6 +167,7 @@ def main():
     dom, prefix = str(a.domain), f"zones{os.getpid()}/"
     procs = tf.Procs(a.work)
     bin_ = lambda name: os.path.join(a.dds_bin, name)  # noqa: E731
+    T = ffrs_topic_table.load(a.dds_bin)
     log = lambda name: os.path.join(a.work, name)  # noqa: E731
     mapfile = log("yard.yaml")
     m = yard(mapfile)
@@ -294,7 +297,7 @@ def main():
         for kind, why in (("zones_2vertex",
                            "zone 'probe-2-vertices': a polygon needs 3 to 1024 vertices (got 2)"),
                           ("zones_nan", "zone 'probe-nan-radius': the radius must be finite")):
-            r = subprocess.run([a.probe, "--forge", "ffrs/hazard_zones", "--forge-type", kind] +
+            r = subprocess.run([a.probe, "--forge", T.hazard_zones, "--forge-type", kind] +
                                common, capture_output=True, text=True, timeout=30)
             check(r.returncode == 0 and "written" in r.stdout, f"{kind} written ({r.stdout})")
             check(statuses(plog, why, 1), f"{kind}: refused with the reason '{why}'")

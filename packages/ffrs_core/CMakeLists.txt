@@ -2,10 +2,7 @@ cmake_minimum_required(VERSION 3.16)
 project(ffrs_core VERSION 0.1.0 LANGUAGES CXX)
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_default_build_type()
-
-include(CTest)
-include(GNUInstallDirs)
+ffrs_package()
 
 add_library(ffrs_core
   src/clearance_cost.cpp

@@ -2,22 +2,8 @@ cmake_minimum_required(VERSION 3.16)
 project(ffrs_dds VERSION 0.1.0 LANGUAGES CXX)
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_default_build_type()
-
-include(CTest)
-include(GNUInstallDirs)
-find_package(ffrs_core REQUIRED)
-find_package(ffrs_io REQUIRED)
-find_package(ffrs_interfaces REQUIRED)
-find_package(CycloneDDS REQUIRED)
-find_package(yaml-cpp REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(OpenSSL REQUIRED)  # keystore checks before DDS Security starts (security.cpp)
-if(TARGET yaml-cpp::yaml-cpp)
-  set(FFRS_YAML yaml-cpp::yaml-cpp)
-else()
-  set(FFRS_YAML yaml-cpp)
-endif()
+# OpenSSL: keystore checks before DDS Security starts (security.cpp).
+ffrs_package(DEPENDS ffrs_core ffrs_io ffrs_interfaces CycloneDDS yaml-cpp CLI11 OpenSSL)
 
 # The adapter library: RAII over the Cyclone C API, QoS profiles, conversions, configuration,
 # and the planner component itself.

@@ -8,14 +8,7 @@ project(ffrs_interfaces VERSION 0.1.0 LANGUAGES C CXX)
 # The two generators emit headers of the same names, so they live in separate include trees.
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_default_build_type()
-
-include(CTest)
-include(GNUInstallDirs)
-
-find_package(CycloneDDS REQUIRED)
-find_package(fastcdr REQUIRED)
-find_package(fastrtps REQUIRED)
+ffrs_package(DEPENDS CycloneDDS fastcdr fastrtps)
 find_program(FFRS_IDLC idlc REQUIRED)
 find_program(FFRS_FASTDDSGEN fastddsgen REQUIRED)
 

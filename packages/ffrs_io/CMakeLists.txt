@@ -4,19 +4,7 @@ project(ffrs_io VERSION 0.1.0 LANGUAGES CXX)
 # File formats of the ffrs benchmark: map_server maps, problems, path CSVs and SVG plots.
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_default_build_type()
-
-include(CTest)
-include(GNUInstallDirs)
-
-find_package(ffrs_core REQUIRED)
-find_package(yaml-cpp REQUIRED)
-# yaml-cpp >= 0.8 exports yaml-cpp::yaml-cpp; 0.7 (Debian 12) exports plain `yaml-cpp`.
-if(TARGET yaml-cpp::yaml-cpp)
-  set(FFRS_IO_YAML_TARGET yaml-cpp::yaml-cpp)
-else()
-  set(FFRS_IO_YAML_TARGET yaml-cpp)
-endif()
+ffrs_package(DEPENDS ffrs_core yaml-cpp)
 
 add_library(ffrs_io
   src/csv_io.cpp
@@ -34,7 +22,7 @@ target_include_directories(ffrs_io PUBLIC
 )
 target_compile_features(ffrs_io PUBLIC cxx_std_17)
 target_link_libraries(ffrs_io
-  PUBLIC ffrs_core::ffrs_core ${FFRS_IO_YAML_TARGET}
+  PUBLIC ffrs_core::ffrs_core ${FFRS_YAML}
 )
 ffrs_warnings(ffrs_io)
 set_target_properties(ffrs_io PROPERTIES POSITION_INDEPENDENT_CODE ON)

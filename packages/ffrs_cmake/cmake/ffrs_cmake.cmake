@@ -1,5 +1,10 @@
 # CMake helpers shared by the ffrs packages.
 #
+#   ffrs_package([DEPENDS <package>...])
+#       The start of every ffrs package after find_package(ffrs_cmake): the default build type,
+#       CTest and GNUInstallDirs, and find_package(<package> REQUIRED) for each of DEPENDS.
+#       yaml-cpp among them also sets FFRS_YAML to its target (yaml-cpp::yaml-cpp from 0.8,
+#       plain yaml-cpp in Debian 12's 0.7).
 #   ffrs_default_build_type()
 #       Release unless the caller chose a build type (or uses a multi-config generator).
 #   ffrs_warnings(<target>...)
@@ -17,6 +22,26 @@ include_guard(GLOBAL)
 macro(ffrs_default_build_type)
   if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+endmacro()
+
+macro(ffrs_package)
+  cmake_parse_arguments(FFRS_PKG "" "" "DEPENDS" ${ARGN})
+  if(FFRS_PKG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "ffrs_package: unknown arguments ${FFRS_PKG_UNPARSED_ARGUMENTS}")
+  endif()
+  ffrs_default_build_type()
+  include(CTest)
+  include(GNUInstallDirs)
+  foreach(ffrs_pkg_dep IN LISTS FFRS_PKG_DEPENDS)
+    find_package(${ffrs_pkg_dep} REQUIRED)
+  endforeach()
+  if("yaml-cpp" IN_LIST FFRS_PKG_DEPENDS)
+    if(TARGET yaml-cpp::yaml-cpp)
+      set(FFRS_YAML yaml-cpp::yaml-cpp)
+    else()
+      set(FFRS_YAML yaml-cpp)
+    endif()
   endif()
 endmacro()
 

@@ -13,10 +13,8 @@ int main(int argc, char** argv) {
   std::string prefix;
   int domain = 0, count = 0;
   double timeout = 0.0;
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--prefix", prefix, "topic prefix after rt/");
   ffrs::dds::SecurityConfig security;
-  ffrs::dds::add_security_options(app, &security);
+  ffrs::dds::add_participant_options(app, &domain, &prefix, &security);
   app.add_option("--count", count, "exit after this many messages (0: never)");
   app.add_option("--timeout", timeout, "exit after this many seconds (0: never)");
   CLI11_PARSE(app, argc, argv);

@@ -96,10 +96,8 @@ int main(int argc, char** argv) {
                  "original | original_wk1 | proposed (default: the planner's)");
   app.add_option("--time-budget", time_budget, "search time budget [s] (0: the planner's)");
   app.add_flag("--goal-pose", goal_pose, "publish on rt/goal_pose as rviz2 does");
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--prefix", prefix, "topic prefix after rt/");
   ffrs::dds::SecurityConfig security;
-  ffrs::dds::add_security_options(app, &security);
+  ffrs::dds::add_participant_options(app, &domain, &prefix, &security);
   app.add_option("--frame", frame, "frame_id of the poses");
   app.add_option("--timeout", timeout, "seconds to wait for the status");
   app.add_option("--path-out", path_out, "write the received path as CSV (seq,x,y,yaw)");

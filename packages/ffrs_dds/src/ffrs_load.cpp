@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "ffrs_core/collision_checker.hpp"
+#include "ffrs_dds/cli_security.hpp"
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_io/map_io.hpp"
@@ -121,8 +122,8 @@ int main(int argc, char** argv) {
   app.add_option("--planner-log", planner_log, "the started planner's output (default: ours)");
   app.add_option("--map", map_path, "map YAML (published, and the source of random poses)")
       ->required();
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--prefix", prefix, "topic prefix after rt/ (default: load<pid>/)");
+  ffrs::dds::add_participant_options(app, &domain, &prefix, nullptr,
+                                     "topic prefix after rt/ (default: load<pid>/)");
   app.add_option("--rate", rate, "requests per second")->check(CLI::Range(0.1, 10000.0));
   app.add_option("--duration", duration, "seconds of load (0: none)")
       ->check(CLI::Range(0.0, 3600.0));

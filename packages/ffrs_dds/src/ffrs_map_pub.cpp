@@ -17,10 +17,9 @@ int main(int argc, char** argv) {
   int domain = 0;
   double exit_after = 0.0;
   app.add_option("map", map_path, "map YAML (ROS map_server format)")->required();
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--prefix", prefix, "topic prefix after rt/ (test isolation)");
   ffrs::dds::SecurityConfig security;
-  ffrs::dds::add_security_options(app, &security);
+  ffrs::dds::add_participant_options(app, &domain, &prefix, &security,
+                                     "topic prefix after rt/ (test isolation)");
   app.add_option("--topic", topic, "topic name after rt/<prefix>");
   app.add_option("--frame", frame, "frame_id of the map");
   app.add_option("--exit-after", exit_after, "exit after this many seconds (0: until a signal)");

@@ -22,8 +22,9 @@ std::string key_of(const std::string& name) {
 int main(int argc, char** argv) {
   CLI::App app{"ffrs_topics: the ffrs topic table (names without rt/ and prefix, types, QoS)"};
   bool json = false;
-  app.add_flag("--json", json, "one JSON array of {key, name, ros_type, dds_type, reliable, "
-                               "transient_local, depth}");
+  app.add_flag("--json", json,
+               "one JSON array of {key, name, ros_type, dds_type, reliable, "
+               "transient_local, depth}");
   CLI11_PARSE(app, argc, argv);
   namespace t = ffrs::topics;
   if (json) std::printf("[\n");
@@ -32,11 +33,12 @@ int main(int argc, char** argv) {
     const t::QosSpec q = t::qos(topic.profile);
     if (json) {
       // Names and types are plain identifiers and slashes: nothing to escape.
-      std::printf("%s  {\"key\": \"%s\", \"name\": \"%s\", \"ros_type\": \"%s\", \"dds_type\": "
-                  "\"%s\", \"reliable\": %s, \"transient_local\": %s, \"depth\": %d}",
-                  first ? "" : ",\n", key_of(topic.name).c_str(), topic.name, topic.ros_type,
-                  topic.dds_type, q.reliable ? "true" : "false",
-                  q.transient_local ? "true" : "false", q.depth);
+      std::printf(
+          "%s  {\"key\": \"%s\", \"name\": \"%s\", \"ros_type\": \"%s\", \"dds_type\": "
+          "\"%s\", \"reliable\": %s, \"transient_local\": %s, \"depth\": %d}",
+          first ? "" : ",\n", key_of(topic.name).c_str(), topic.name, topic.ros_type,
+          topic.dds_type, q.reliable ? "true" : "false", q.transient_local ? "true" : "false",
+          q.depth);
     } else {
       std::printf("%-22s %-46s %s %s depth %d\n", topic.name, topic.ros_type,
                   q.reliable ? "reliable" : "best_effort",

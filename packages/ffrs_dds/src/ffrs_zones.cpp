@@ -182,10 +182,9 @@ int main(int argc, char** argv) {
   app.add_option("--file", file, "a YAML file with a list of zones (format below)");
   app.add_flag("--clear", clear, "publish an empty set (no zones)");
   app.add_option("--frame", frame, "frame_id of the zones (the planner's robot.frame_id)");
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--prefix", prefix, "topic prefix after rt/ (test isolation)");
   ffrs::dds::SecurityConfig security;
-  ffrs::dds::add_security_options(app, &security);
+  ffrs::dds::add_participant_options(app, &domain, &prefix, &security,
+                                     "topic prefix after rt/ (test isolation)");
   app.add_option("--wait", wait,
                  "seconds to wait for a reader before publishing (it is "
                  "published in any case: late readers get it)")

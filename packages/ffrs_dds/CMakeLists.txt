@@ -12,6 +12,7 @@ add_library(ffrs_dds
   src/zones_msg.cpp
   src/dds.cpp
   src/planner_config.cpp
+  src/planner_client.cpp
   src/planner_node.cpp
   src/security.cpp
   src/yaml_fields.cpp

@@ -33,6 +33,7 @@
 #include "ffrs_dds/cli_security.hpp"
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
+#include "ffrs_dds/planner_client.hpp"
 #include "ffrs_io/map_io.hpp"
 #include "ffrs_io/proc_status.hpp"
 #include "ffrs_msgs/msg/PlanRequest.h"
@@ -228,19 +229,9 @@ int main(int argc, char** argv) {
   try {
     using ffrs::dds::ros_topic;
     ffrs::dds::Participant p(static_cast<dds_domainid_t>(domain));
-    const dds_entity_t st_r = p.reader(&ffrs_msgs_msg_dds__PlanStatus__desc,
-                                       ros_topic(prefix, ffrs::topics::kPlanStatus.name),
-                                       ffrs::topics::kPlanStatus.profile);
-    const dds_entity_t map_w =
-        p.writer(&nav_msgs_msg_dds__OccupancyGrid__desc, ros_topic(prefix, ffrs::topics::kMap.name),
-                 ffrs::topics::kMap.profile);
-    const dds_entity_t req_w = p.writer(&ffrs_msgs_msg_dds__PlanRequest__desc,
-                                        ros_topic(prefix, ffrs::topics::kPlanRequest.name),
-                                        ffrs::topics::kPlanRequest.profile);
-    if (!ffrs::dds::wait_for_writers(st_r, planners, 20) ||
-        !ffrs::dds::wait_for_readers(req_w, planners, 20) ||
-        !ffrs::dds::wait_for_readers(map_w, planners, 20))
-      throw ffrs::dds::DdsError("the planner did not come up on prefix " + prefix);
+    const ffrs::dds::PlannerEndpoints planner =
+        ffrs::dds::planner_endpoints(p, prefix, planners, 20);
+    const dds_entity_t st_r = planner.status, map_w = planner.map, req_w = planner.request;
     StatusCollector statuses(st_r);
     std::vector<std::int8_t> storage;
     nav_msgs_msg_dds__OccupancyGrid_ m;

@@ -12,6 +12,7 @@ include(GNUInstallDirs)
 
 find_package(ffrs_core REQUIRED)
 find_package(ffrs_io REQUIRED)
+find_package(CLI11 REQUIRED)
 
 add_library(ffrs_coordinator
   src/fire.cpp
@@ -60,7 +61,7 @@ endif()
 add_executable(ffrs_mission_bench bench/mission_timing.cpp)
 target_compile_definitions(ffrs_mission_bench PRIVATE
   FFRS_COORDINATOR_TEST_MAP="${CMAKE_CURRENT_SOURCE_DIR}/../../config/maps/petrochem.yaml")
-target_link_libraries(ffrs_mission_bench PRIVATE ffrs_coordinator)
+target_link_libraries(ffrs_mission_bench PRIVATE ffrs_coordinator CLI11::CLI11)
 ffrs_warnings(ffrs_mission_bench)
 install(TARGETS ffrs_mission_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -69,6 +70,6 @@ install(TARGETS ffrs_mission_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(ffrs_fire_bench bench/fire_bench.cpp)
 target_compile_definitions(ffrs_fire_bench PRIVATE
   FFRS_COORDINATOR_TEST_MAP="${CMAKE_CURRENT_SOURCE_DIR}/../../config/maps/petrochem.yaml")
-target_link_libraries(ffrs_fire_bench PRIVATE ffrs_coordinator)
+target_link_libraries(ffrs_fire_bench PRIVATE ffrs_coordinator CLI11::CLI11)
 ffrs_warnings(ffrs_fire_bench)
 install(TARGETS ffrs_fire_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

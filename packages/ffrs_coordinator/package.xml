@@ -16,6 +16,7 @@
 
   <depend>ffrs_core</depend>
   <depend>ffrs_io</depend>
+  <build_depend>cli11</build_depend>
 
   <test_depend>gtest</test_depend>
 

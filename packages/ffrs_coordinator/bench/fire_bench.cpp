@@ -6,7 +6,7 @@
 //
 //   ffrs_fire_bench [--map MAP.yaml] [--fires N] [--seed S] [--json FILE] [--exhaustive]
 //                   [--bearing-step DEG] [--ring-step M] [--offsets DEG,DEG,...]
-//                   [--improve S] [--max-plans N] [--list] [--quiet]
+//                   [--improve S] [--max-plans N] [--list] [--compare] [--quiet]
 // --exhaustive plans every candidate that meets the static rules (brute force); --list prints
 // every candidate planned (its bound and objective) and the time of each stage.
 //
@@ -16,6 +16,7 @@
 // or building) in half of the missions, radius 2 to 8 m, heat release rate unknown (from the
 // area) in half of them, else 5 to 100 MW; wind in half of them, 1 to 8 m/s from any direction.
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -86,51 +87,27 @@ int main(int argc, char** argv) {
   double bearing_step = -1, ring_step = -1, improve = -1;
   int max_plans = 0;
   std::vector<double> offsets;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--map")
-      map_path = next();
-    else if (a == "--fires")
-      n = std::atoi(next().c_str());
-    else if (a == "--seed")
-      seed = static_cast<unsigned>(std::atoi(next().c_str()));
-    else if (a == "--json")
-      json = next();
-    else if (a == "--exhaustive")
-      exhaustive = true;
-    else if (a == "--bearing-step")
-      bearing_step = std::atof(next().c_str());
-    else if (a == "--ring-step")
-      ring_step = std::atof(next().c_str());
-    else if (a == "--offsets") {
-      std::stringstream ss(next());
-      std::string t;
-      while (std::getline(ss, t, ',')) offsets.push_back(deg(std::atof(t.c_str())));
-    } else if (a == "--quiet")
-      quiet = true;
-    else if (a == "--list")
-      list = true;
-    else if (a == "--compare")
-      compare = true;
-    else if (a == "--improve")
-      improve = std::atof(next().c_str());
-    else if (a == "--max-plans")
-      max_plans = std::atoi(next().c_str());
-    else {
-      std::fprintf(stderr,
-                   "usage: ffrs_fire_bench [--map MAP.yaml] [--fires N] [--seed S] [--json FILE] "
-                   "[--exhaustive] [--bearing-step DEG] [--ring-step M] [--offsets DEG,...] "
-                   "[--improve S] [--max-plans N] [--list] [--quiet]\n");
-      return 2;
-    }
-  }
+  std::vector<double> offsets_deg;
+  CLI::App app{"ffrs_fire_bench: random fire missions on a map (see the file comment)"};
+  app.add_option("--map", map_path, "map YAML (ROS map_server format)");
+  app.add_option("--fires", n, "fire missions")->check(CLI::Range(1, 1000000));
+  app.add_option("--seed", seed, "random seed");
+  app.add_option("--json", json, "write every mission as JSON for the independent check");
+  app.add_flag("--exhaustive", exhaustive, "plan every candidate meeting the static rules");
+  app.add_option("--bearing-step", bearing_step, "[deg] between candidate positions on a ring")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--ring-step", ring_step, "[m] between candidate rings")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--offsets", offsets_deg, "[deg] heading offsets, comma-separated")
+      ->delimiter(',');
+  app.add_option("--improve", improve, "[s] improve_time_budget")->check(CLI::NonNegativeNumber);
+  app.add_option("--max-plans", max_plans, "most candidates planned in full")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--list", list, "print every candidate planned and the time of each stage");
+  app.add_flag("--compare", compare, "plan every mission again by brute force");
+  app.add_flag("--quiet", quiet, "no line per mission");
+  CLI11_PARSE(app, argc, argv);
+  for (double d : offsets_deg) offsets.push_back(deg(d));
   std::string err;
   auto grid = io::load_map_yaml(map_path, &err);
   if (!grid) {

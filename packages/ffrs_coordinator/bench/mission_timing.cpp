@@ -10,6 +10,7 @@
 // Random missions: target poses anywhere with a free footprint, the robots' starts (free 8 m
 // ahead) and the water source in the staging yard (x 5..55 m, y 4..19 m).
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -51,38 +52,20 @@ int main(int argc, char** argv) {
   double zoom = 0.0;  // > 0: draw only the window of this half size [m] around the target
   bool show = false;  // print each request
   unsigned seed = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--map")
-      map_path = next();
-    else if (a == "--random")
-      random_n = std::atoi(next().c_str());
-    else if (a == "--seed")
-      seed = static_cast<unsigned>(std::atoi(next().c_str()));
-    else if (a == "--repeat")
-      repeat = std::max(1, std::atoi(next().c_str()));
-    else if (a == "--svg")
-      svg = next();
-    else if (a == "--exhaustive")
-      exhaustive = true;
-    else if (a == "--draw")
-      draw = std::atoi(next().c_str());
-    else if (a == "--zoom")
-      zoom = std::atof(next().c_str());
-    else if (a == "--show")
-      show = true;
-    else {
-      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
-      return 2;
-    }
-  }
+  CLI::App app{"ffrs_mission_bench: mission planning time on a map (see the file comment)"};
+  app.add_option("--map", map_path, "map YAML (ROS map_server format)");
+  app.add_option("--random", random_n, "random missions (0: the fixed set)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "random seed");
+  app.add_option("--repeat", repeat, "plan each mission this many times")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--svg", svg, "figure of the first planned mission (or of --draw)");
+  app.add_flag("--exhaustive", exhaustive, "plan every source heading");
+  app.add_option("--draw", draw, "mission to draw whatever its state");
+  app.add_option("--zoom", zoom, "[m] draw only this half size around the target")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--show", show, "print each request");
+  CLI11_PARSE(app, argc, argv);
   std::string err;
   auto grid = io::load_map_yaml(map_path, &err);
   if (!grid) {

@@ -6,14 +6,15 @@
 #                                                           never mount them into a component)
 #   DIR/governance.xml, DIR/governance.p7s                  domain rules (signed)
 #   DIR/<name>/{cert.pem,key.pem,permissions.xml,permissions.p7s}  one per identity
-# Identities: hq, planner, coordinator, shooter, hose (--identities to change).
+# Identities: hq, planner, coordinator, shooter, hose, bridge (--identities to change).
 # Governance: authentication and access control required (no unauthenticated participants),
 # discovery, liveliness, metadata and data ENCRYPTed (AES-GCM), read and write access control on
 # every topic. Permissions (default DENY), least privilege: only hq publishes the map, goals,
 # the planner's robot pose (initialpose), plan requests, missions and the hazard zones (and, as
 # the operator, the robots' poses), which the planner and the coordinator read; only the planner
 # publishes rt/plan and its status; only the coordinator publishes the robots' routes, the
-# schedule and mission statuses; a robot publishes only its own <robot>/pose.
+# schedule and mission statuses; a robot publishes only its own <robot>/pose; the Foxglove
+# bridge (a viewer) reads everything and publishes only its markers and map frame.
 # Topics are granted as exact names rt/<prefix><name> (--prefix, default none: the deployed
 # names), so that no wildcard lets one role write another's topic.
 # Keys: EC prime256v1; documents signed with `openssl smime -sign -text`.
@@ -22,7 +23,7 @@ set -euo pipefail
 
 usage() {
   cat >&2 <<USAGE
-usage: make_keystore.sh --out DIR [--identities "hq planner coordinator shooter hose"]
+usage: make_keystore.sh --out DIR [--identities "hq planner coordinator shooter hose bridge"]
                         [--org NAME] [--days N] [--domains MIN-MAX] [--prefix P] [--force]
   --out DIR        keystore folder (created; refuses to overwrite an existing keystore
                    unless --force)
@@ -35,7 +36,7 @@ usage: make_keystore.sh --out DIR [--identities "hq planner coordinator shooter 
 USAGE
 }
 
-OUT="" IDS="hq planner coordinator shooter hose" ORG="ffrs" DAYS=365 DOMAINS="0-230" FORCE=0
+OUT="" IDS="hq planner coordinator shooter hose bridge" ORG="ffrs" DAYS=365 DOMAINS="0-230" FORCE=0
 PREFIX=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -146,9 +147,12 @@ PLANNER_IN="map goal_pose initialpose ffrs/plan_request ffrs/hazard_zones"
 PLANNER_OUT="plan ffrs/plan_status"
 COORD_IN="ffrs/mission map shooter/pose hose/pose ffrs/hazard_zones"
 COORD_OUT="ffrs/mission_status ffrs/schedule shooter/plan hose/plan hose/rollback_plan hose/laid_hose"
-HQ_OUT="map goal_pose initialpose ffrs/plan_request ffrs/mission ffrs/hazard_zones"
+HQ_OUT="map goal_pose initialpose ffrs/plan_request ffrs/mission ffrs/hazard_zones markers tf_static"
+# The Foxglove bridge (ffrs_bridge) as a viewer: reads everything, writes only its markers and
+# the static map frame, may not command (a bridge that forwards goals and fires runs as hq).
+BRIDGE_OUT="markers tf_static"
 for id in $IDS; do  # the operator may also set a robot's pose (simulation, a manual fix)
-  case "$id" in hq|planner|coordinator) ;; *) HQ_OUT="$HQ_OUT $id/pose" ;; esac
+  case "$id" in hq|planner|coordinator|bridge) ;; *) HQ_OUT="$HQ_OUT $id/pose" ;; esac
 done
 
 rules_for() {  # name -> publish list | subscribe list ("*" = every topic)
@@ -156,6 +160,7 @@ rules_for() {  # name -> publish list | subscribe list ("*" = every topic)
     hq) PUB="$HQ_OUT"; SUB="*" ;;
     planner) PUB="$PLANNER_OUT"; SUB="$PLANNER_IN */pose" ;;
     coordinator) PUB="$COORD_OUT"; SUB="$COORD_IN" ;;
+    bridge) PUB="$BRIDGE_OUT"; SUB="*" ;;
     *) # a robot: its own pose only; reads the map, the plans and routes of the fleet, the
        # schedule and the statuses.
       PUB="$1/pose"

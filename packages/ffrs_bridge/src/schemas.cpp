@@ -10,10 +10,16 @@ const std::vector<MsgText>& ros_msg_texts() {
   // The definitions of ROS 2 Humble (rcl_interfaces, common_interfaces), without comments.
   static const std::vector<MsgText> t = {
       {"builtin_interfaces/Time", "int32 sec\nuint32 nanosec\n"},
+      {"builtin_interfaces/Duration", "int32 sec\nuint32 nanosec\n"},
+      {"std_msgs/ColorRGBA", "float32 r\nfloat32 g\nfloat32 b\nfloat32 a\n"},
       {"std_msgs/Header", "builtin_interfaces/Time stamp\nstring frame_id\n"},
       {"geometry_msgs/Point", "float64 x\nfloat64 y\nfloat64 z\n"},
       {"geometry_msgs/Quaternion", "float64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n"},
       {"geometry_msgs/Pose", "Point position\nQuaternion orientation\n"},
+      {"geometry_msgs/Vector3", "float64 x\nfloat64 y\nfloat64 z\n"},
+      {"geometry_msgs/Transform", "Vector3 translation\nQuaternion rotation\n"},
+      {"geometry_msgs/TransformStamped",
+       "std_msgs/Header header\nstring child_frame_id\nTransform transform\n"},
       {"geometry_msgs/PoseStamped", "std_msgs/Header header\nPose pose\n"},
       {"geometry_msgs/PointStamped", "std_msgs/Header header\nPoint point\n"},
       {"geometry_msgs/PoseWithCovariance", "Pose pose\nfloat64[36] covariance\n"},
@@ -24,6 +30,7 @@ const std::vector<MsgText>& ros_msg_texts() {
        "height\ngeometry_msgs/Pose origin\n"},
       {"nav_msgs/OccupancyGrid", "std_msgs/Header header\nMapMetaData info\nint8[] data\n"},
       {"nav_msgs/Path", "std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n"},
+      {"sensor_msgs/CompressedImage", "std_msgs/Header header\nstring format\nuint8[] data\n"},
   };
   return t;
 }
@@ -31,7 +38,7 @@ const std::vector<MsgText>& ros_msg_texts() {
 namespace {
 
 const char* find_text(const std::string& short_name) {
-  for (const auto* table : {&ros_msg_texts(), &ffrs_msg_texts()})
+  for (const auto* table : {&ros_msg_texts(), &twin_msg_texts()})
     for (const MsgText& m : *table)
       if (short_name == m.name) return m.text;
   return nullptr;

@@ -42,6 +42,28 @@ TEST(Schemas, EveryTopicOfTheTableHasOne) {
   EXPECT_NE(ms->find("MSG: ffrs_msgs/Fire\n"), std::string::npos);
 }
 
+TEST(Schemas, MarkerArrayAndTfMessage) {
+  const auto m = ros2msg_schema("visualization_msgs/msg/MarkerArray");
+  ASSERT_TRUE(m);
+  EXPECT_LT(m->find("Marker[] markers\n"), m->find(kSep)) << *m;
+  for (const char* dep :
+       {"visualization_msgs/Marker", "std_msgs/Header", "geometry_msgs/Pose",
+        "geometry_msgs/Vector3", "std_msgs/ColorRGBA", "builtin_interfaces/Duration",
+        "geometry_msgs/Point", "sensor_msgs/CompressedImage", "visualization_msgs/UVCoordinate",
+        "visualization_msgs/MeshFile", "builtin_interfaces/Time"}) {
+    const std::string head = kSep + "MSG: " + dep + "\n";
+    EXPECT_NE(m->find(head), std::string::npos) << dep;
+    EXPECT_EQ(m->find(head), m->rfind(head)) << dep << " appears once";
+  }
+  EXPECT_NE(m->find("int32 DELETEALL=3\n"), std::string::npos);
+  const auto tf = ros2msg_schema("tf2_msgs/msg/TFMessage");
+  ASSERT_TRUE(tf);
+  EXPECT_LT(tf->find("geometry_msgs/TransformStamped[] transforms\n"), tf->find(kSep)) << *tf;
+  for (const char* dep : {"geometry_msgs/TransformStamped", "geometry_msgs/Transform",
+                          "geometry_msgs/Vector3", "geometry_msgs/Quaternion"})
+    EXPECT_NE(tf->find(kSep + "MSG: " + dep + "\n"), std::string::npos) << dep;
+}
+
 TEST(Schemas, UnknownTypes) {
   std::string err;
   EXPECT_FALSE(ros2msg_schema("nav_msgs/msg/Odometry", &err));

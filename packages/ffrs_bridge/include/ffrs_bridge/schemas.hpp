@@ -1,10 +1,10 @@
 /**
  * @file schemas.hpp
  * @brief ROS 2 message definitions (`ros2msg` schemas) of the types that ffrs_bridge
- *        advertises: the ffrs types' .msg twins (idl/ffrs_msgs/ros2/msg/, embedded at build time)
- *        and the standard ROS 2 types they use (builtin_interfaces, std_msgs, geometry_msgs,
- *        nav_msgs), with the dependent definitions concatenated the way ROS 2 and Foxglove
- *        expect them.
+ *        advertises: the .msg twins in idl/<pkg>/ros2/msg/ (ffrs_msgs, visualization_msgs,
+ *        tf2_msgs; embedded at build time) and the standard ROS 2 types they use
+ *        (builtin_interfaces, std_msgs, geometry_msgs, nav_msgs, sensor_msgs), with the dependent
+ * definitions concatenated the way ROS 2 and Foxglove expect them.
  */
 #pragma once
 
@@ -20,8 +20,9 @@ struct MsgText {
   const char* text;
 };
 
-/// @brief The ffrs_msgs .msg twins ("ffrs_msgs/Name"), generated from idl/ffrs_msgs/ros2/msg/.
-const std::vector<MsgText>& ffrs_msg_texts();
+/// @brief The .msg twins of idl/<pkg>/ros2/msg/ ("pkg/Name": ffrs_msgs, visualization_msgs,
+/// tf2_msgs), embedded at build time.
+const std::vector<MsgText>& twin_msg_texts();
 /// @brief The standard ROS 2 definitions known to the bridge ("pkg/Name").
 const std::vector<MsgText>& ros_msg_texts();
 

@@ -115,11 +115,18 @@ inline constexpr Topic kRollbackPlan{"hose/rollback_plan", "nav_msgs/msg/Path",
 inline constexpr Topic kLaidHose{"hose/laid_hose", "nav_msgs/msg/Path",
                                  "nav_msgs::msg::dds_::Path_", Profile::kPlan};
 
+// Foxglove bridge (ffrs_bridge): what the routes, hose, fire and zones look like, and the
+// static map frame that a 3D view needs.
+inline constexpr Topic kMarkers{"markers", "visualization_msgs/msg/MarkerArray",
+                                "visualization_msgs::msg::dds_::MarkerArray_", Profile::kPlan};
+inline constexpr Topic kTfStatic{"tf_static", "tf2_msgs/msg/TFMessage",
+                                 "tf2_msgs::msg::dds_::TFMessage_", Profile::kMap};
+
 /// Every topic of the table, in the order of the README's topic table.
-inline constexpr Topic kAll[] = {kMap,           kGoalPose,   kInitialPose,  kPlanRequest,
-                                 kPlan,          kPlanStatus, kHazardZones,  kMission,
-                                 kMissionStatus, kSchedule,   kShooterPose,  kHosePose,
-                                 kShooterPlan,   kHosePlan,   kRollbackPlan, kLaidHose};
+inline constexpr Topic kAll[] = {
+    kMap,         kGoalPose, kInitialPose,   kPlanRequest, kPlan,        kPlanStatus,
+    kHazardZones, kMission,  kMissionStatus, kSchedule,    kShooterPose, kHosePose,
+    kShooterPlan, kHosePlan, kRollbackPlan,  kLaidHose,    kMarkers,     kTfStatic};
 
 /// @brief The DDS topic of a ROS 2 topic name: "rt/" + prefix + name.
 inline std::string ros_topic(const std::string& prefix, const std::string& name) {

@@ -1,0 +1,2 @@
+# visualization_msgs/MarkerArray (ROS 2 Humble).
+Marker[] markers

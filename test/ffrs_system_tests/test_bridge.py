@@ -1,16 +1,19 @@
 #!/usr/bin/env python3
-"""ffrs_bridge with real processes on loopback (ffrs_map_pub, ffrs_planner, ffrs_goal, two
-bridges) and Foxglove's own client (bridge_client/client.mjs on @foxglove/ws-protocol and
+"""ffrs_bridge with real processes on loopback (ffrs_map_pub, ffrs_planner, ffrs_coordinator,
+ffrs_zones, ffrs_goal, ffrs_mission, two bridges) and Foxglove's own client (bridge_client/client.mjs on @foxglove/ws-protocol and
 @foxglove/rosmsg2-serialization). CTest sets CYCLONEDDS_URI and FASTRTPS_DEFAULT_PROFILES_FILE
 to the loopback configurations.
 
-On a 120 m x 60 m yard (1 m cells) with a blocked block (x 50..60 m, y 0..25 m):
+On a 120 m x 60 m yard (1 m cells) with a blocked block (x 50..60 m, y 0..25 m) and a hazard
+zone (circle, ffrs_zones):
   observe    a client subscribes to every advertised channel (each topic of the ffrs topic
              table, encoding cdr, schema encoding ros2msg, schema name the ROS 2 type) and
              decodes every message with the channel's schema; ffrs_goal sends a goal. The map
              it decodes equals the map file (size, resolution, origin, every cell 0 or 100 as
              the loader classifies the image); the path equals the one ffrs_goal received
-             over DDS (every pose).
+             over DDS (every pose); the MarkerArray draws that path (routes, id 0) with
+             footprints at its ends, and the zone's outline on its circle; /tf_static holds
+             the static map frame (map -> odom, identity).
   publish    a client publishes a robot pose on /initialpose and a goal on /goal_pose
              (PoseStamped, cdr) through the bridge started with --allow-publish; the planner
              plans it and the path arriving on the plan channel runs from that pose to that
@@ -21,6 +24,13 @@ On a 120 m x 60 m yard (1 m cells) with a blocked block (x 50..60 m, y 0..25 m):
              served afterwards.
   nopublish  a bridge without --allow-publish offers no clientPublish and refuses advertise
              and message data with an error status.
+  fire       after ffrs_mission gave the coordinator the robots' poses (and a first mission), a
+             client publishes a fire as geometry_msgs/msg/PointStamped on /clicked_point; the
+             bridge sends a fire mission (its radius the bridge's --fire-radius) and names it
+             in an info status; the coordinator plans it; the client gets the planned status
+             and the routes, and the MarkerArray draws the fire where it was clicked with the
+             status's heat zones, the chosen shooting pose, the shooter's and hose robot's
+             routes with footprints, the laid hose and the robots where ffrs_mission put them.
 Both bridges still run at the end and stop cleanly on SIGINT.
 """
 import argparse
@@ -37,6 +47,10 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import test_faults as tf  # noqa: E402  (map files, path checks, processes)
 
 START, GOAL = (10.0, 30.0, 0.0), (110.0, 45.0, 0.0)
+FOOTPRINT = (3.0, 2.0, 0.5)  # length, width, rear overhang [m]: the bridge's and coordinator's
+ZONE = (30.0, 5.0, 3.0)  # hazard zone circle x, y, r [m]
+SHOOTER, HOSE, SOURCE = (12.0, 50.0, 0.0), (4.0, 50.0, 0.0), (5.0, 55.0)
+FIRE, FIRE_RADIUS = (100.0, 35.0), 4.0
 PUB_START, PUB_GOAL = (10.0, 40.0, 0.0), (100.0, 20.0, -90.0)
 EXPECTED_TOPICS = {
     "map": "nav_msgs/msg/OccupancyGrid", "goal_pose": "geometry_msgs/msg/PoseStamped",
@@ -47,7 +61,8 @@ EXPECTED_TOPICS = {
     "ffrs/schedule": "ffrs_msgs/msg/Schedule", "shooter/pose": "geometry_msgs/msg/PoseStamped",
     "hose/pose": "geometry_msgs/msg/PoseStamped", "shooter/plan": "nav_msgs/msg/Path",
     "hose/plan": "nav_msgs/msg/Path", "hose/rollback_plan": "nav_msgs/msg/Path",
-    "hose/laid_hose": "nav_msgs/msg/Path",
+    "hose/laid_hose": "nav_msgs/msg/Path", "markers": "visualization_msgs/msg/MarkerArray",
+    "tf_static": "tf2_msgs/msg/TFMessage",
 }
 
 
@@ -115,6 +130,59 @@ def part_observe(a, m, prefix, port):
     check(same, f"the path from the bridge equals the one ffrs_goal received over DDS "
                 f"({len(plan['poses'])} / {len(ref)} poses)")
     check(plan["frame"] == "map", f"path frame 'map' ({plan['frame']})")
+    ms = d["markers"] or []
+    check(ms and ms[0]["action"] == 3, "the MarkerArray starts with DELETEALL")
+    check(all(m["frame"] == "map" for m in ms[1:]), "every marker in the map frame")
+    route = marker(ms, "routes", 0)
+    check(route is not None and route["type"] == 4 and draws(route, ref, 1e-5),
+          "the MarkerArray draws the path ffrs_goal received (LINE_STRIP, every pose)")
+    check_footprints(marker(ms, "footprints", 0), ref, "the path")
+    zone = marker(ms, "hazard_zones", 0)
+    check(zone is not None and len(zone["points"]) > 8 and all(
+        abs(math.hypot(p[0] - ZONE[0], p[1] - ZONE[1]) - ZONE[2]) < 1e-6 for p in zone["points"]),
+        "the zone published with ffrs_zones drawn on its circle")
+    tfm = d["tf"] or []
+    check(len(tfm) == 1 and tfm[0]["frame"] == "map" and tfm[0]["child"] == "odom" and
+          tfm[0]["translation"] == [0, 0, 0] and tfm[0]["rotation"] == [0, 0, 0, 1],
+          f"/tf_static: the static map frame, map -> odom identity ({tfm})")
+
+
+def marker(ms, ns, mid):
+    for m in ms or []:
+        if m["ns"] == ns and m["id"] == mid and m["action"] == 0:
+            return m
+    return None
+
+
+def draws(m, path, tol=1e-9):
+    return m is not None and len(m["points"]) == len(path) and all(
+        abs(p[0] - q[0]) < tol and abs(p[1] - q[1]) < tol for p, q in zip(m["points"], path))
+
+
+def footprint(pose):
+    """Corners of the robot rectangle at pose, counter-clockwise from rear right."""
+    length, width, rear = FOOTPRINT
+    co, si = math.cos(pose[2]), math.sin(pose[2])
+    body = [(-rear, -width / 2), (length - rear, -width / 2), (length - rear, width / 2),
+            (-rear, width / 2)]
+    return [(pose[0] + co * bx - si * by, pose[1] + si * bx + co * by) for bx, by in body]
+
+
+def check_footprints(m, path, what):
+    """A LINE_LIST of rectangles: the first at the path's start, the last at its end, none
+    further apart along the path than the bridge's step (5 m) plus one pose spacing."""
+    ok = m is not None and m["type"] == 5 and len(m["points"]) % 8 == 0 and path
+    check(ok, f"footprints along {what} (LINE_LIST of rectangles)")
+    if not ok:
+        return
+    rects = [m["points"][i:i + 8:2] for i in range(0, len(m["points"]), 8)]
+    near = lambda r, pose: all(math.hypot(p[0] - q[0], p[1] - q[1]) < 1e-4
+                               for p, q in zip(r, footprint(pose)))
+    check(near(rects[0], path[0]) and near(rects[-1], path[-1]),
+          f"{what}: footprints at its start and its end ({len(rects)} footprints)")
+    length = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(path, path[1:]))
+    check(len(rects) >= 1 + int(length / 5.0 * 0.5),
+          f"{what}: footprints all along it ({len(rects)} for {length:.0f} m)")
 
 
 def check_map(m, mp):
@@ -152,9 +220,76 @@ def part_publish(a, m, prefix, port):
           "it starts at the published pose's heading and ends at the goal's")
 
 
+def part_fire(a, prefix, port):
+    r = subprocess.run([os.path.join(a.fleet_bin, "ffrs_mission"), "--domain", a.dom, "--prefix",
+                        prefix, "--timeout", "60", "--id", "bridge-first",
+                        "--shooter-pose", "%g,%g,%g" % SHOOTER, "--hose-pose", "%g,%g,%g" % HOSE,
+                        "--target", "80,50,0", "--source", "%g,%g" % SOURCE],
+                       capture_output=True, text=True, timeout=90)
+    print(f"--- ffrs_mission (rc {r.returncode})\n{r.stdout}{r.stderr}", flush=True)
+    check(r.returncode == 0, "ffrs_mission: the coordinator has the robots' poses and planned")
+    d, _ = run_client(a, "fire", port, prefix, "fire", ["--fire", "%g,%g" % FIRE])
+    if not d or not d.get("status"):
+        check(False, "a mission status for the fire published through the bridge")
+        return
+    st = d["status"]
+    check(d["missionId"] and d["missionId"].startswith("bridge-fire-") and st["id"] == d["missionId"],
+          f"the bridge named the fire mission in an info status ({d['info']})")
+    check(st["state"] == 2, f"the coordinator planned the fire mission ({st['stateName']} {st['reason']})")
+    check(st["hasFire"] and abs(st["fire"][0] - FIRE[0]) < 1e-9 and abs(st["fire"][1] - FIRE[1]) < 1e-9
+          and abs(st["fire"][2] - FIRE_RADIUS) < 1e-9,
+          f"the mission's fire is where it was clicked with the bridge's radius ({st['fire']})")
+    ms = d["markers"] or []
+    f = marker(ms, "fire", 0)
+    check(f is not None and f["type"] == 3 and abs(f["position"][0] - FIRE[0]) < 1e-9 and
+          abs(f["position"][1] - FIRE[1]) < 1e-9 and abs(f["scale"][0] - 2 * FIRE_RADIUS) < 1e-9,
+          "the fire drawn where it was clicked, as a cylinder of its diameter")
+    for mid, key in ((1, "robotZone"), (2, "hoseZone")):
+        z = marker(ms, "fire", mid)
+        check(z is not None and st[key] > 0 and all(
+            abs(math.hypot(p[0] - FIRE[0], p[1] - FIRE[1]) - st[key]) < 1e-6 for p in z["points"]),
+            f"the {key} circle of radius {st[key]:.1f} m (from the status) around the fire")
+    sp = marker(ms, "shooting_pose", 0)
+    pose = st["shootingPose"]
+    check(st["hasShootingPose"] and sp is not None and sp["type"] == 0 and
+          abs(sp["position"][0] - pose[0]) < 1e-9 and abs(sp["position"][1] - pose[1]) < 1e-9 and
+          angle_diff(sp["yaw"], pose[2]) < 1e-9,
+          f"the chosen shooting pose drawn as an arrow ({pose})")
+    routes = d["routes"]
+    for mid, name in ((1, "shooter/plan"), (2, "hose/plan"), (3, "hose/rollback_plan")):
+        path = routes.get(name) or []
+        check(path and draws(marker(ms, "routes", mid), path),
+              f"the {name} route drawn ({len(path)} poses)")
+        if path:
+            check_footprints(marker(ms, "footprints", mid), path, name)
+    sh = routes.get("shooter/plan") or []
+    check(sh and math.hypot(sh[-1][0] - pose[0], sh[-1][1] - pose[1]) < 1e-6,
+          "the shooter's route ends at the shooting pose")
+    laid = routes.get("hose/laid_hose") or []
+    check(laid and draws(marker(ms, "hose", 0), laid), f"the laid hose drawn ({len(laid)} points)")
+    # The robots' poses are volatile: ffrs_mission writes each once, as soon as one reader (the
+    # coordinator) has matched, so the bridge may not have matched yet and miss one. A robot
+    # drawn is drawn where ffrs_mission put it, and at least one is.
+    drawn = 0
+    for mid, at in ((0, SHOOTER), (1, HOSE)):
+        rb = marker(ms, "robots", mid)
+        if rb is None:
+            print(f"note: robot {mid}'s pose did not reach the bridge", flush=True)
+            continue
+        drawn += 1
+        corners = footprint((at[0], at[1], math.radians(at[2])))
+        check(len(rb["points"]) == 5 and all(math.hypot(p[0] - q[0], p[1] - q[1]) < 1e-6
+                                             for p, q in zip(rb["points"], corners)),
+              f"robot {mid} drawn where ffrs_mission put it")
+    check(drawn > 0, f"the robots drawn ({drawn} of 2)")
+    log = open(os.path.join(a.work, "coordinator.log")).read()
+    check(d["missionId"] in log, "the coordinator logged the bridge's fire mission")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dds-bin", required=True)
+    ap.add_argument("--fleet-bin", required=True)
     ap.add_argument("--bridge", required=True)
     ap.add_argument("--client", required=True)
     ap.add_argument("--work", required=True)
@@ -180,9 +315,16 @@ def main():
     try:
         procs.start([os.path.join(a.dds_bin, "ffrs_map_pub"), mapfile] + common, "map_pub.log")
         planner = procs.start([os.path.join(a.dds_bin, "ffrs_planner")] + common, "planner.log")
-        pub = procs.start([a.bridge] + common + ["--port", str(a.port), "--allow-publish"],
-                          "bridge_publish.log")
-        closed = procs.start([a.bridge] + common + ["--port", str(a.port + 1)], "bridge_closed.log")
+        coord = procs.start([os.path.join(a.fleet_bin, "ffrs_coordinator")] + common,
+                            "coordinator.log")
+        procs.start([os.path.join(a.dds_bin, "ffrs_zones"), "--circle", "gas:%g,%g,%g" % ZONE]
+                    + common, "zones.log")
+        pub = procs.start([a.bridge] + common + [
+            "--port", str(a.port), "--allow-publish", "--water-source", "%g,%g" % SOURCE,
+            "--fire-radius", str(FIRE_RADIUS), "--footprint", "%g,%g,%g" % FOOTPRINT],
+            "bridge_publish.log")
+        closed = procs.start([a.bridge] + common + ["--port", str(a.port + 1), "--no-markers"],
+                             "bridge_closed.log")
         for name in ("bridge_publish.log", "bridge_closed.log"):
             check(tf.wait_log(os.path.join(a.work, name), "listening on ws://127.0.0.1:", 20),
                   f"{name}: the bridge listens on loopback")
@@ -192,12 +334,13 @@ def main():
         part_publish(a, m, prefix, a.port)
         run_client(a, "bad", a.port, prefix, "bad")
         run_client(a, "nopublish", a.port + 1, prefix, "nopublish")
+        part_fire(a, prefix, a.port)
         log = open(os.path.join(a.work, "bridge_publish.log")).read()
         check("goal from a client written to DDS" in log and
               "robot pose from a client written to DDS" in log,
               "the bridge wrote the client's pose and goal to DDS")
-        check(pub.poll() is None and closed.poll() is None and planner.poll() is None,
-              "bridges and planner still running after the bad input")
+        check(pub.poll() is None and closed.poll() is None and planner.poll() is None and
+              coord.poll() is None, "bridges, planner and coordinator still running at the end")
         for p, name in ((pub, "bridge_publish.log"), (closed, "bridge_closed.log")):
             p.send_signal(signal.SIGINT)
             try:

@@ -12,7 +12,7 @@ find_program(FFRS_BRIDGE_EXE ffrs_bridge HINTS ${ffrs_bridge_DIR}/../../../bin $
   REQUIRED NO_DEFAULT_PATH)
 add_test(NAME bridge_foxglove
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bridge.py
-    --dds-bin ${FFRS_DDS_BIN} --bridge ${FFRS_BRIDGE_EXE} --client ${FFRS_BRIDGE_CLIENT_DIR}/client.mjs
+    --dds-bin ${FFRS_DDS_BIN} --fleet-bin ${FFRS_FLEET_BIN} --bridge ${FFRS_BRIDGE_EXE} --client ${FFRS_BRIDGE_CLIENT_DIR}/client.mjs
     --work ${CMAKE_CURRENT_BINARY_DIR}/bridge --domain 75 --port 18765)
 set_tests_properties(bridge_foxglove PROPERTIES ENVIRONMENT "${FFRS_ENV}" TIMEOUT 300
   FIXTURES_REQUIRED bridge_client)

@@ -13,10 +13,10 @@ constexpr Rgba kHoseHeatColor{1.0f, 0.85f, 0.1f, 0.9f};
 constexpr Rgba kShootingColor{0.0f, 0.8f, 0.9f, 1.0f};
 constexpr Rgba kHoseColor{0.75f, 0.2f, 0.1f, 1.0f};
 constexpr Rgba kRouteColors[4] = {
-    {0.6f, 0.3f, 0.9f, 1.0f},  // the planner's path
-    {0.1f, 0.4f, 1.0f, 1.0f},  // shooter
-    {0.1f, 0.75f, 0.2f, 1.0f}, // hose robot
-    {0.8f, 0.8f, 0.2f, 1.0f},  // rollback
+    {0.6f, 0.3f, 0.9f, 1.0f},   // the planner's path
+    {0.1f, 0.4f, 1.0f, 1.0f},   // shooter
+    {0.1f, 0.75f, 0.2f, 1.0f},  // hose robot
+    {0.8f, 0.8f, 0.2f, 1.0f},   // rollback
 };
 
 void set_yaw(double yaw, double q[4]) {
@@ -135,7 +135,7 @@ std::vector<MarkerSpec> scene_markers(const Scene& scene, const MarkerStyle& sty
   }
 
   const std::vector<Pose2>* routes[4] = {&scene.plan, &scene.shooter_route, &scene.hose_route,
-                                          &scene.rollback_route};
+                                         &scene.rollback_route};
   for (int32_t id = 0; id < 4; ++id) {
     const auto& path = *routes[id];
     if (path.size() < 2) continue;

@@ -2,7 +2,8 @@
 // (@foxglove/ws-protocol) and ROS 2 CDR decoder (@foxglove/rosmsg2-serialization,
 // @foxglove/rosmsg). Modes (--mode):
 //   observe    subscribes to every advertised channel, decodes every message with the channel's
-//              ros2msg schema, waits for the map and a plan; writes them to --out as JSON.
+//              ros2msg schema, waits for the map, a plan, the markers drawing that plan and the
+//              static map frame; writes them to --out as JSON.
 //   publish    advertises /initialpose and /goal_pose (geometry_msgs/msg/PoseStamped, cdr),
 //              publishes --start then --goal until a plan ending at the goal arrives on the
 //              plan channel; writes it to --out.
@@ -11,6 +12,10 @@
 //              then served.
 //   nopublish  against a server without --allow-publish: no clientPublish capability, and an
 //              advertise or message data gets an error status.
+//   fire       advertises /clicked_point (geometry_msgs/msg/PointStamped, cdr), publishes --fire
+//              x,y and waits for the bridge's info status naming the mission, that mission's
+//              final status (planned or rejected), its routes and the markers drawing them;
+//              writes them to --out.
 // Exit code 0 when every check passed; each check prints "ok: ..." or "FAIL: ...".
 import fs from "node:fs";
 import wsProtocol from "@foxglove/ws-protocol";
@@ -47,6 +52,17 @@ function connect() {
 }
 const yawOf = (q) => Math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z));
 const poses = (path) => path.poses.map((p) => [p.pose.position.x, p.pose.position.y, yawOf(p.pose.orientation)]);
+// A MarkerArray as plain JSON: the fields the test checks.
+const markerJson = (arr) => arr.markers.map((m) => ({
+  ns: m.ns, id: m.id, type: m.type, action: m.action, frame: m.header.frame_id, text: m.text,
+  position: [m.pose.position.x, m.pose.position.y, m.pose.position.z], yaw: yawOf(m.pose.orientation),
+  scale: [m.scale.x, m.scale.y, m.scale.z], color: [m.color.r, m.color.g, m.color.b, m.color.a],
+  points: m.points.map((p) => [p.x, p.y, p.z]),
+}));
+const findMarker = (ms, ns, id) => ms.find((m) => m.ns === ns && m.id === id && m.action === 0);
+// The marker draws the path: the same points (x, y) in the same order.
+const drawsPath = (m, path) => m !== undefined && m.points.length === path.length &&
+  m.points.every((p, i) => Math.abs(p[0] - path[i][0]) < 1e-9 && Math.abs(p[1] - path[i][1]) < 1e-9);
 
 function readers(channels, bad) {
   const out = new Map();
@@ -62,7 +78,7 @@ function readers(channels, bad) {
 
 async function observe() {
   const client = connect();
-  const out = { serverInfo: null, channels: [], counts: {}, decodeErrors: [], map: null, plan: null };
+  const out = { serverInfo: null, channels: [], counts: {}, decodeErrors: [], map: null, plan: null, markers: null, tf: null };
   state.out = out;
   const byId = new Map();
   const subs = new Map();
@@ -100,8 +116,22 @@ async function observe() {
       };
     } else if (ch.topic === `/${prefix}plan` && msg.poses.length > 0) {
       out.plan = { frame: msg.header.frame_id, poses: poses(msg), bytes: data.byteLength };
+    } else if (ch.topic === `/${prefix}markers`) {
+      out.lastMarkers = markerJson(msg);
+    } else if (ch.topic === `/${prefix}tf_static`) {
+      out.tf = msg.transforms.map((t) => ({
+        frame: t.header.frame_id, child: t.child_frame_id,
+        translation: [t.transform.translation.x, t.transform.translation.y, t.transform.translation.z],
+        rotation: [t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w],
+      }));
     }
-    if (out.map && out.plan) finish(out);
+    // The markers that draw the plan received (routes id 0).
+    if (out.plan && out.lastMarkers && drawsPath(findMarker(out.lastMarkers, "routes", 0), out.plan.poses))
+      out.markers = out.lastMarkers;
+    if (out.map && out.plan && out.markers && out.tf) {
+      delete out.lastMarkers;
+      finish(out);
+    }
   });
   client.on("close", (e) => check(false, `connection stayed open (closed: ${e.code})`));
 }
@@ -214,7 +244,22 @@ async function bad() {
   await expectStatus(ws, bin([0x01, 0x02]), "shorter than its 5-byte header", "truncated binary frame");
   await expectStatus(ws, bin([0x09, 0, 0, 0, 0]), "unknown binary opcode 9", "unknown binary opcode");
   await expectStatus(ws, bin([0x01, 42, 0, 0, 0, 0, 1, 0, 0]), "has not advertised", "data on an unadvertised channel");
-  await expectStatus(ws, txt({ op: "advertise", channels: [{ id: 3, topic: "/clicked_point", encoding: "cdr", schemaName: "geometry_msgs/msg/PointStamped" }] }), "is not accepted", "an unaccepted client topic");
+  await expectStatus(ws, txt({ op: "advertise", channels: [{ id: 3, topic: "/cmd_vel", encoding: "cdr", schemaName: "geometry_msgs/msg/Twist" }] }), "is not accepted", "an unaccepted client topic");
+  await expectStatus(ws, txt({ op: "advertise", channels: [{ id: 3, topic: "/clicked_point", encoding: "cdr", schemaName: "geometry_msgs/msg/PoseStamped" }] }), "is not accepted", "a pose on /clicked_point");
+  ws.send(JSON.stringify({ op: "advertise", channels: [{ id: 6, topic: "/clicked_point", encoding: "cdr", schemaName: "geometry_msgs/msg/PointStamped" }] }));
+  // PointStamped, little-endian CDR, frame "odom", point (1, 2, 3): refused (not the map frame).
+  const pt = Buffer.alloc(4 + 48);  // header, then (after the string) padding to 8-byte alignment
+  pt.set([0, 1, 0, 0], 0);
+  pt.writeUInt32LE(5, 12);
+  pt.write("odom\0", 16, "latin1");
+  pt.writeDoubleLE(1, 28); pt.writeDoubleLE(2, 36); pt.writeDoubleLE(3, 44);
+  const fireFrame = (b) => () => ws.send(Buffer.concat([Buffer.from([0x01, 6, 0, 0, 0]), b]));
+  await expectStatus(ws, fireFrame(pt), "is not the map frame", "a fire in another frame");
+  pt.write("map\0\0", 16, "latin1");
+  pt.writeUInt32LE(4, 12);
+  pt.writeDoubleLE(NaN, 36);
+  await expectStatus(ws, fireFrame(pt), "point is not finite", "a fire at NaN");
+  await expectStatus(ws, fireFrame(pt.subarray(0, 40)), "truncated payload", "a truncated fire");
   await expectStatus(ws, txt({ op: "advertise", channels: [{ id: 3, topic: "/goal_pose", encoding: "json", schemaName: "geometry_msgs/msg/PoseStamped" }] }), "encoding 'json' is not supported", "json encoding");
   ws.send(JSON.stringify({ op: "advertise", channels: [{ id: 5, topic: "/goal_pose", encoding: "cdr", schemaName: "geometry_msgs/msg/PoseStamped" }] }));
   await expectStatus(ws, bin([0x01, 5, 0, 0, 0, 0x00, 0x01, 0, 0, 1, 0, 0, 0, 2, 0]), "refused: truncated payload", "a truncated CDR goal");
@@ -242,7 +287,78 @@ async function nopublish() {
   finish({});
 }
 
-const modes = { observe, publish, bad, nopublish };
+// geometry_msgs/msg/PointStamped as ROS 2 defines it (the bridge advertises no channel of it).
+const POINT_STAMPED = "std_msgs/Header header\ngeometry_msgs/Point point\n" +
+  "================================================================================\nMSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n" +
+  "================================================================================\nMSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n" +
+  "================================================================================\nMSG: geometry_msgs/Point\nfloat64 x\nfloat64 y\nfloat64 z\n";
+
+async function fire() {
+  const [fx, fy] = args.fire.split(",").map(Number);
+  const client = connect();
+  const out = { info: null, missionId: null, status: null, routes: {}, markers: null, statuses: [] };
+  state.out = out;
+  const subs = new Map();
+  const rd = new Map();
+  let lastMarkers = null;
+  client.on("status", (s) => {
+    console.log(`status ${s.level}: ${s.message}`);
+    const m = /mission (bridge-fire-\S+)/.exec(s.message);
+    if (s.level === 0 && m) {
+      out.info = s.message;
+      out.missionId = m[1];
+    } else if (s.level === 2) {
+      check(false, `no error status (${s.message})`);
+    }
+  });
+  client.on("advertise", (channels) => {
+    const want = ["ffrs/mission_status", "shooter/plan", "hose/plan", "hose/rollback_plan", "hose/laid_hose", "markers"];
+    for (const name of want) {
+      const ch = channels.find((c) => c.topic === `/${prefix}${name}`);
+      if (!check(ch !== undefined, `channel /${prefix}${name} advertised`)) finish(out);
+      rd.set(name, new MessageReader(parse(ch.schema, { ros2: true })));
+      subs.set(client.subscribe(ch.id), name);
+    }
+    const writer = new MessageWriter(parse(POINT_STAMPED, { ros2: true }));
+    const chan = client.advertise({ topic: "/clicked_point", encoding: "cdr", schemaName: "geometry_msgs/msg/PointStamped", schema: POINT_STAMPED, schemaEncoding: "ros2msg" });
+    setTimeout(() => client.sendMessage(chan, writer.writeMessage({
+      header: { stamp: { sec: 0, nanosec: 0 }, frame_id: "map" }, point: { x: fx, y: fy, z: 0 } })), 500);
+  });
+  const done = () => {
+    const st = out.status;
+    if (!st || !lastMarkers) return;
+    const sh = out.routes["shooter/plan"];
+    const fireM = findMarker(lastMarkers, "fire", 0);
+    if (!fireM || Math.hypot(fireM.position[0] - st.fire[0], fireM.position[1] - st.fire[1]) > 1e-9) return;
+    if (st.state === 2 && !(sh && drawsPath(findMarker(lastMarkers, "routes", 1), sh))) return;
+    out.markers = lastMarkers;
+    finish(out);
+  };
+  client.on("message", ({ subscriptionId, data }) => {
+    const name = subs.get(subscriptionId);
+    const msg = rd.get(name).readMessage(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
+    if (name === "ffrs/mission_status") {
+      out.statuses.push(`${msg.mission_id} ${msg.state_name} ${msg.reason}`);
+      console.log(`mission status: ${msg.mission_id} ${msg.state_name} ${msg.reason}`);
+      if (out.missionId && msg.mission_id === out.missionId && (msg.state === 2 || msg.state === 3)) {
+        out.status = {
+          id: msg.mission_id, state: msg.state, stateName: msg.state_name, reason: msg.reason,
+          hasFire: msg.has_fire, fire: [msg.fire.position.x, msg.fire.position.y, msg.fire.radius],
+          robotZone: msg.robot_zone_radius, hoseZone: msg.hose_zone_radius,
+          hasShootingPose: msg.has_shooting_pose,
+          shootingPose: [msg.shooting_pose.position.x, msg.shooting_pose.position.y, yawOf(msg.shooting_pose.orientation)],
+        };
+      }
+    } else if (name === "markers") {
+      lastMarkers = markerJson(msg);
+    } else {
+      out.routes[name] = poses(msg);
+    }
+    done();
+  });
+}
+
+const modes = { observe, publish, bad, nopublish, fire };
 if (!modes[args.mode]) {
   console.error(`unknown --mode ${args.mode}`);
   process.exit(2);

@@ -47,11 +47,11 @@ struct MarkerSpec {
   int32_t id = 0;
   int32_t type = kLineStrip;
   int32_t action = kAdd;
-  P3 position;                                 ///< [m]
-  double orientation[4] = {0, 0, 0, 1};        ///< quaternion x, y, z, w
-  P3 scale{1, 1, 1};                           ///< [m]; lines: x is the width
+  P3 position;                           ///< [m]
+  double orientation[4] = {0, 0, 0, 1};  ///< quaternion x, y, z, w
+  P3 scale{1, 1, 1};                     ///< [m]; lines: x is the width
   Rgba color;
-  std::vector<P3> points;                      ///< [m] lines
+  std::vector<P3> points;  ///< [m] lines
   std::string text;
 };
 
@@ -73,10 +73,10 @@ struct ZoneShape {
 
 /// @brief A fire with its heat zones (from the coordinator's mission status).
 struct FireShape {
-  P3 center;                       ///< [m]
-  double radius = 0;               ///< [m] burning area
-  double robot_zone_radius = 0;    ///< [m] robots' heat limit, 0: unknown
-  double hose_zone_radius = 0;     ///< [m] hose's heat limit, 0: unknown
+  P3 center;                     ///< [m]
+  double radius = 0;             ///< [m] burning area
+  double robot_zone_radius = 0;  ///< [m] robots' heat limit, 0: unknown
+  double hose_zone_radius = 0;   ///< [m] hose's heat limit, 0: unknown
 };
 
 /// @brief What the bridge knows from DDS.

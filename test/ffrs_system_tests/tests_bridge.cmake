@@ -16,3 +16,11 @@ add_test(NAME bridge_foxglove
     --work ${CMAKE_CURRENT_BINARY_DIR}/bridge --domain 75 --port 18765)
 set_tests_properties(bridge_foxglove PROPERTIES ENVIRONMENT "${FFRS_ENV}" TIMEOUT 300
   FIXTURES_REQUIRED bridge_client)
+# The bridge with DDS Security: a viewer identity cannot enable publishing; hq can. Domain 76,
+# WebSocket ports 18767-18769.
+add_test(NAME bridge_security
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bridge_security.py
+    --dds-bin ${FFRS_DDS_BIN} --bridge ${FFRS_BRIDGE_EXE} --client ${FFRS_BRIDGE_CLIENT_DIR}/client.mjs
+    --repo ${FFRS_REPO} --work ${CMAKE_CURRENT_BINARY_DIR}/bridge_security --domain 76 --port 18767)
+set_tests_properties(bridge_security PROPERTIES ENVIRONMENT "${FFRS_ENV}" TIMEOUT 300
+  FIXTURES_REQUIRED bridge_client)

@@ -58,7 +58,15 @@ target_link_libraries(ffrs_bridge PRIVATE ffrs_bridge_protocol ffrs_dds::ffrs_dd
   nlohmann_json::nlohmann_json Threads::Threads)
 ffrs_warnings(ffrs_bridge)
 set_target_properties(ffrs_bridge PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
-install(TARGETS ffrs_bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The benchmark: latency, many clients, memory (a bridge process started by it).
+add_executable(ffrs_bridge_bench src/ffrs_bridge_bench.cpp)
+target_include_directories(ffrs_bridge_bench SYSTEM PRIVATE ${FFRS_WEBSOCKETPP_INCLUDE} ${FFRS_ASIO_INCLUDE})
+target_compile_definitions(ffrs_bridge_bench PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
+target_link_libraries(ffrs_bridge_bench PRIVATE ffrs_bridge_protocol ffrs_dds::ffrs_dds CLI11::CLI11
+  nlohmann_json::nlohmann_json Threads::Threads)
+ffrs_warnings(ffrs_bridge_bench)
+set_target_properties(ffrs_bridge_bench PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
+install(TARGETS ffrs_bridge ffrs_bridge_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 ffrs_export_package(TARGETS ffrs_bridge_protocol INCLUDE_DIR include DEPENDENCIES nlohmann_json)
 
 if(BUILD_TESTING)

@@ -63,8 +63,6 @@ using Server = websocketpp::server<websocketpp::config::asio>;
 using Hdl = websocketpp::connection_hdl;
 using ffrs::bridge::StatusLevel;
 
-/// Bytes queued for one client beyond which its messages are dropped (a slow client).
-constexpr std::size_t kMaxBuffered = 64u << 20;
 /// Samples of a transient-local topic kept for clients that subscribe later.
 constexpr std::size_t kMaxCached = 16;
 
@@ -170,6 +168,8 @@ struct Options {
   bool water_source_has_heading = false;
   std::string shooter_id = "shooter", hose_id = "hose";
   double hose_length = 0;  // [m], 0: the coordinator's 300 m
+  // Bytes queued for one client beyond which its messages are dropped (a slow client).
+  std::size_t max_buffered = 16u << 20;
 };
 
 double yaw_of(const geometry_msgs_msg_dds__Quaternion_& q) {
@@ -222,6 +222,12 @@ class Bridge {
     server_.clear_error_channels(websocketpp::log::elevel::all);
     server_.init_asio(&io_);
     server_.set_reuse_addr(true);
+    // Messages go out as soon as they are written (no Nagle delay behind an unacknowledged one).
+    server_.set_tcp_post_init_handler([this](Hdl h) {
+      std::error_code ec;
+      auto con = server_.get_con_from_hdl(h, ec);
+      if (!ec) con->get_raw_socket().set_option(asio::ip::tcp::no_delay(true), ec);
+    });
     server_.set_max_message_size(ffrs::bridge::kMaxClientMessage);
     server_.set_validate_handler([this](Hdl h) { return validate(h); });
     server_.set_open_handler([this](Hdl h) { on_open(h); });
@@ -549,14 +555,26 @@ class Bridge {
     std::error_code ec;
     auto con = server_.get_con_from_hdl(h, ec);
     if (ec) return;
-    if (con->get_buffered_amount() > kMaxBuffered) {
+    if (con->get_buffered_amount() > opt_.max_buffered) {
       ++c.dropped;
       if (!c.slow_reported) {
         c.slow_reported = true;
+        const std::string mib = std::to_string(opt_.max_buffered >> 20);
         status(h, StatusLevel::kWarning,
-               "the client reads too slowly: messages are dropped while more than 64 MiB wait");
+               "the client reads too slowly: messages are dropped while more than " + mib +
+                   " MiB wait");
+        std::printf(
+            "ffrs_bridge: a client reads too slowly (%s MiB waiting): its messages are "
+            "dropped until it catches up\n",
+            mib.c_str());
+        std::fflush(stdout);
       }
       return;
+    }
+    if (c.slow_reported) {
+      std::printf("ffrs_bridge: a slow client caught up (%llu messages dropped)\n",
+                  static_cast<unsigned long long>(c.dropped));
+      std::fflush(stdout);
     }
     c.slow_reported = false;
     const auto& p = *s.payload;
@@ -922,8 +940,13 @@ int main(int argc, char** argv) {
   app.add_option("--hose-id", o.hose_id, "hose robot of fire missions");
   app.add_option("--hose-length", o.hose_length, "[m] hose of fire missions (0: 300)")
       ->check(CLI::Range(0.0, 100000.0));
+  int max_buffered_mib = 16;
+  app.add_option("--max-client-buffer", max_buffered_mib,
+                 "[MiB] data waiting for one client beyond which its messages are dropped")
+      ->check(CLI::Range(1, 1024));
   ffrs::dds::add_security_options(app, &o.security);
   CLI11_PARSE(app, argc, argv);
+  o.max_buffered = static_cast<std::size_t>(max_buffered_mib) << 20;
   std::vector<double> v;
   if (!water_source.empty()) {
     if (!parse_numbers(water_source, 2, 3, &v)) {

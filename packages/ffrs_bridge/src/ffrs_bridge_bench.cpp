@@ -90,8 +90,8 @@ struct Stats {
     if (ms.empty()) return NAN;
     std::vector<double> v = ms;
     std::sort(v.begin(), v.end());
-    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(f * v.size())) -
-                                                     (f > 0 ? 1 : 0));
+    const std::size_t i =
+        std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(f * v.size())) - (f > 0 ? 1 : 0));
     return v[i];
   }
   double max() const { return ms.empty() ? NAN : *std::max_element(ms.begin(), ms.end()); }
@@ -99,8 +99,8 @@ struct Stats {
     return {{"n", ms.size()}, {"p50_ms", q(0.5)}, {"p99_ms", q(0.99)}, {"max_ms", max()}};
   }
   void print(const char* what) const {
-    std::printf("%-28s n %5zu  p50 %8.3f ms  p99 %8.3f ms  max %8.3f ms\n", what, ms.size(),
-                q(0.5), q(0.99), max());
+    std::printf("%-28s n %5zu  p50 %8.3f ms  p99 %8.3f ms  max %8.3f ms\n", what, ms.size(), q(0.5),
+                q(0.99), max());
   }
 };
 
@@ -110,6 +110,7 @@ struct Reader {
   std::map<uint32_t, std::string> sub_topic;  // subscription id -> topic
   std::map<std::string, std::set<int64_t>> stamps;
   std::map<std::string, Stats> latency;
+  std::map<std::string, Stats> to_bridge;  // stamp -> the bridge took the sample from DDS
   bool subscribed = false;
   bool closed = false;
   std::string error;
@@ -209,10 +210,15 @@ class Clients {
     const uint32_t sub = b[1] | (b[2] << 8) | (b[3] << 16) | (static_cast<uint32_t>(b[4]) << 24);
     const auto it = r.sub_topic.find(sub);
     if (it == r.sub_topic.end()) return;
-    const int64_t stamp = stamp_of(b + ffrs::bridge::kMessageDataHeader,
-                                   p.size() - ffrs::bridge::kMessageDataHeader);
-    if (r.stamps[it->second].insert(stamp).second)
+    const int64_t stamp =
+        stamp_of(b + ffrs::bridge::kMessageDataHeader, p.size() - ffrs::bridge::kMessageDataHeader);
+    uint64_t took = 0;
+    for (int k = 7; k >= 0; --k) took = (took << 8) | b[5 + k];
+    if (r.stamps[it->second].insert(stamp).second) {
       r.latency[it->second].ms.push_back(static_cast<double>(now - stamp) * 1e-6);
+      r.to_bridge[it->second].ms.push_back(static_cast<double>(static_cast<int64_t>(took) - stamp) *
+                                           1e-6);
+    }
   }
 
   std::string url_;
@@ -358,7 +364,8 @@ struct MapMsg {
   MapMsg(uint32_t w, uint32_t h, float res) : cells(static_cast<std::size_t>(w) * h, 0) {
     for (uint32_t r = 0; r < h; ++r)
       for (uint32_t c = 0; c < w; ++c)
-        if ((c / 40) % 3 == 1 && (r / 30) % 2 == 1) cells[static_cast<std::size_t>(r) * w + c] = 100;
+        if ((c / 40) % 3 == 1 && (r / 30) % 2 == 1)
+          cells[static_cast<std::size_t>(r) * w + c] = 100;
     msg.header.frame_id = frame.data();
     msg.info.resolution = res;
     msg.info.width = w;
@@ -461,8 +468,8 @@ int main(int argc, char** argv) {
   pid_t pid = -1;
   if (url.empty()) {
     if (bridge.empty()) bridge = self_dir() + "/ffrs_bridge";
-    std::vector<std::string> args = {bridge,   "--domain", std::to_string(domain), "--prefix",
-                                     prefix,   "--port",   std::to_string(port)};
+    std::vector<std::string> args = {bridge, "--domain", std::to_string(domain), "--prefix",
+                                     prefix, "--port",   std::to_string(port)};
     std::vector<char*> av;
     for (auto& s : args) av.push_back(s.data());
     av.push_back(nullptr);
@@ -494,9 +501,9 @@ int main(int argc, char** argv) {
   bool ok = true, targets = true;
   try {
     ffrs::dds::Participant dp(static_cast<dds_domainid_t>(domain));
-    const dds_entity_t plan_w =
-        dp.writer(&nav_msgs_msg_dds__Path__desc,
-                  ffrs::dds::ros_topic(prefix, ffrs::topics::kPlan.name), ffrs::topics::kPlan.profile);
+    const dds_entity_t plan_w = dp.writer(&nav_msgs_msg_dds__Path__desc,
+                                          ffrs::dds::ros_topic(prefix, ffrs::topics::kPlan.name),
+                                          ffrs::topics::kPlan.profile);
     Clients ws(url);
     int64_t last_stamp = 0;
     PathMsg path(poses);
@@ -511,7 +518,8 @@ int main(int argc, char** argv) {
         Clients* w = &ws;
         c = w->add({map_topic, plan_topic});
         w->start();
-        subscribed = wait_until(1.0, [&] { return w->with(c, [](Reader& r) { return r.subscribed; }); });
+        subscribed =
+            wait_until(1.0, [&] { return w->with(c, [](Reader& r) { return r.subscribed; }); });
       }
       if (!subscribed || !ffrs::dds::wait_for_readers(map_w, 1, 10) ||
           !ffrs::dds::wait_for_readers(plan_w, 1, 10)) {
@@ -527,8 +535,8 @@ int main(int argc, char** argv) {
       const int total = maps + paths;
       for (int i = 0; i < total; ++i) {
         // Maps spread among the paths.
-        const bool is_map = static_cast<long>(i) * maps / total !=
-                            static_cast<long>(i + 1) * maps / total;
+        const bool is_map =
+            static_cast<long>(i) * maps / total != static_cast<long>(i + 1) * maps / total;
         if (is_map) {
           stamp_now(&map.msg, &last_stamp);
           ffrs::dds::check(dds_write(map_w, &map.msg), "dds_write map");
@@ -549,35 +557,43 @@ int main(int argc, char** argv) {
         });
       });
       ws.with(c, [&](Reader& r) {
-        auto count = [&](const std::string& t, const std::set<int64_t>& sent, Stats* s) {
+        auto count = [&](const std::string& t, const std::set<int64_t>& sent, Stats* s, Stats* b) {
           std::size_t got = 0;
-          Stats st;
           const auto& rec = r.stamps[t];
           for (int64_t v : sent) got += rec.count(v);
           // Latencies of the samples published in this run (not a cached one from before).
-          st.ms = r.latency[t].ms;
-          if (st.ms.size() > got) st.ms.erase(st.ms.begin(), st.ms.end() - static_cast<long>(got));
-          *s = st;
+          *s = r.latency[t];
+          *b = r.to_bridge[t];
+          for (Stats* x : {s, b})
+            if (x->ms.size() > got)
+              x->ms.erase(x->ms.begin(), x->ms.end() - static_cast<long>(got));
           return got;
         };
-        Stats ms, ps;
-        const std::size_t got_maps = count(map_topic, sent_maps, &ms);
-        const std::size_t got_paths = count(plan_topic, sent_paths, &ps);
-        std::printf("ffrs_bridge_bench latency: %s, map %u x %u cells of %.2f m (%.0f m x %.0f m), "
-                    "paths of %zu poses, one publication every %.0f ms\n",
-                    url.c_str(), width, height, resolution, width * resolution,
-                    height * resolution, poses, interval * 1e3);
+        Stats ms, ps, mb, pb;
+        const std::size_t got_maps = count(map_topic, sent_maps, &ms, &mb);
+        const std::size_t got_paths = count(plan_topic, sent_paths, &ps, &pb);
+        std::printf(
+            "ffrs_bridge_bench latency: %s, map %u x %u cells of %.2f m (%.0f m x %.0f m), "
+            "paths of %zu poses, one publication every %.0f ms\n",
+            url.c_str(), width, height, resolution, width * resolution, height * resolution, poses,
+            interval * 1e3);
         ms.print("map: DDS -> WebSocket");
+        mb.print("  of which DDS -> bridge");
         ps.print("path: DDS -> WebSocket");
+        pb.print("  of which DDS -> bridge");
         std::printf("received: maps %zu / %zu, paths %zu / %zu\n", got_maps, sent_maps.size(),
                     got_paths, sent_paths.size());
         out["map"] = ms.to_json();
         out["path"] = ps.to_json();
+        out["map_dds_to_bridge"] = mb.to_json();
+        out["path_dds_to_bridge"] = pb.to_json();
         out["map_cells"] = {width, height};
         out["resolution_m"] = resolution;
         out["path_poses"] = poses;
-        out["received"] = {{"maps", got_maps}, {"maps_sent", sent_maps.size()},
-                           {"paths", got_paths}, {"paths_sent", sent_paths.size()}};
+        out["received"] = {{"maps", got_maps},
+                           {"maps_sent", sent_maps.size()},
+                           {"paths", got_paths},
+                           {"paths_sent", sent_paths.size()}};
         if (!r.error.empty()) std::printf("client error: %s\n", r.error.c_str());
         // Map and path are latched (KEEP_LAST 1): a map superseded before the bridge took it
         // is not an error of the bridge; paths published 20 ms apart all arrive.
@@ -588,15 +604,16 @@ int main(int argc, char** argv) {
     } else {
       // A DDS reader in this process: every plan must reach DDS readers at their pace.
       ffrs::dds::QosSpec rq{true, true, 1000};
-      const dds_entity_t dds_r = dp.reader(&nav_msgs_msg_dds__Path__desc,
-                                           ffrs::dds::ros_topic(prefix, ffrs::topics::kPlan.name),
-                                           rq);
+      const dds_entity_t dds_r =
+          dp.reader(&nav_msgs_msg_dds__Path__desc,
+                    ffrs::dds::ros_topic(prefix, ffrs::topics::kPlan.name), rq);
       std::vector<std::size_t> idx;
       bool subscribed = false;
       for (int attempt = 0; attempt < 50 && !subscribed; ++attempt) {
         const std::size_t c = ws.add({plan_topic});
         ws.start();
-        subscribed = wait_until(1.0, [&] { return ws.with(c, [](Reader& r) { return r.subscribed; }); });
+        subscribed =
+            wait_until(1.0, [&] { return ws.with(c, [](Reader& r) { return r.subscribed; }); });
         if (subscribed) idx.push_back(c);
       }
       for (int i = 1; i < clients && subscribed; ++i) idx.push_back(ws.add({plan_topic}));
@@ -630,9 +647,10 @@ int main(int argc, char** argv) {
       });
       auto drain_dds = [&] {
         ffrs::dds::take_each<nav_msgs_msg_dds__Path_>(dds_r, [&](const nav_msgs_msg_dds__Path_& m) {
-          const int64_t t = static_cast<int64_t>(m.header.stamp.sec) * 1000000000LL +
-                            m.header.stamp.nanosec;
-          if (dds_got.insert(t).second) dds_ms.ms.push_back(static_cast<double>(wall_ns() - t) * 1e-6);
+          const int64_t t =
+              static_cast<int64_t>(m.header.stamp.sec) * 1000000000LL + m.header.stamp.nanosec;
+          if (dds_got.insert(t).second)
+            dds_ms.ms.push_back(static_cast<double>(wall_ns() - t) * 1e-6);
         });
       };
       const auto t0 = Clock::now();
@@ -643,8 +661,8 @@ int main(int argc, char** argv) {
                                   std::chrono::duration<double>(gap * i));
         while (Clock::now() < due) {
           drain_dds();
-          std::this_thread::sleep_for(std::min<Clock::duration>(
-              due - Clock::now(), std::chrono::milliseconds(1)));
+          std::this_thread::sleep_for(
+              std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(1)));
         }
         if (!vanished && i >= plans / 3) {
           for (int fd : vanish_fds) vanish(fd);
@@ -667,7 +685,7 @@ int main(int argc, char** argv) {
       sampling = false;
       sampler.join();
       const long hwm = pid > 0 ? rss_kib(pid, "VmHWM:") : -1;
-      Stats ws_ms;
+      Stats ws_ms, bridge_ms;
       std::size_t worst = sent.size();
       json per = json::array();
       for (std::size_t c : idx)
@@ -677,15 +695,19 @@ int main(int argc, char** argv) {
           worst = std::min(worst, got);
           ws_ms.ms.insert(ws_ms.ms.end(), r.latency[plan_topic].ms.begin(),
                           r.latency[plan_topic].ms.end());
+          bridge_ms.ms.insert(bridge_ms.ms.end(), r.to_bridge[plan_topic].ms.begin(),
+                              r.to_bridge[plan_topic].ms.end());
           per.push_back({{"received", got}, {"closed", r.closed}, {"error", r.error}});
           if (!r.error.empty() || r.closed) ok = false;
         });
       std::size_t dds_n = 0;
       for (int64_t v : sent) dds_n += dds_got.count(v);
-      std::printf("ffrs_bridge_bench clients: %s, %zu reading clients, %d never reading, %d "
-                  "dropping their connection; %zu paths of %zu poses in %.1f s\n",
-                  url.c_str(), idx.size(), slow, vanishing, sent.size(), poses, publish_s);
+      std::printf(
+          "ffrs_bridge_bench clients: %s, %zu reading clients, %d never reading, %d "
+          "dropping their connection; %zu paths of %zu poses in %.1f s\n",
+          url.c_str(), idx.size(), slow, vanishing, sent.size(), poses, publish_s);
       ws_ms.print("path: DDS -> WebSocket");
+      bridge_ms.print("  of which DDS -> bridge");
       dds_ms.print("path: DDS -> DDS reader");
       write_ms.print("dds_write");
       std::printf("received by every reading client: at least %zu / %zu; DDS reader %zu / %zu\n",
@@ -700,6 +722,7 @@ int main(int argc, char** argv) {
       out["path_poses"] = poses;
       out["publish_s"] = publish_s;
       out["ws_latency"] = ws_ms.to_json();
+      out["dds_to_bridge"] = bridge_ms.to_json();
       out["dds_latency"] = dds_ms.to_json();
       out["dds_write"] = write_ms.to_json();
       out["min_received"] = worst;

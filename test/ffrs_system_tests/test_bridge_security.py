@@ -11,6 +11,8 @@ scripts/make_keystore.sh (identities hq, planner, bridge); a secured planner and
              all over secured DDS; it offers no clientPublish;
   command    the bridge as `hq` (allowed to command) with --allow-publish: a goal published
              by the client is planned by the secured planner;
+  robot      the bridge as a robot identity (shooter) offers the channels its permissions let
+             it read (10 of 18), warns naming each one refused, and publishes no markers;
   unsecured  a bridge without credentials on the secured domain receives no map.
 """
 import argparse
@@ -43,7 +45,7 @@ def main():
     ks = os.path.join(a.work, "keystore")
     shutil.rmtree(ks, ignore_errors=True)
     r = subprocess.run([os.path.join(a.repo, "scripts", "make_keystore.sh"), "--out", ks,
-                        "--days", "2", "--prefix", prefix, "--identities", "hq planner bridge"],
+                        "--days", "2", "--prefix", prefix, "--identities", "hq planner bridge shooter"],
                        capture_output=True, text=True, timeout=120)
     check(r.returncode == 0 and os.path.exists(os.path.join(ks, "bridge", "permissions.p7s")),
           f"make_keystore.sh with the bridge identity ({r.stderr.strip()[-200:]})")
@@ -118,6 +120,21 @@ def main():
               "the bridge as 'hq' with --allow-publish listens, publishing allowed")
         tb.run_client(a, "publish", a.port + 1, prefix, "sec_publish",
                       ["--start", "%g,%g,%g" % tb.PUB_START, "--goal", "%g,%g,%g" % tb.PUB_GOAL])
+
+        # robot: a robot identity reads only part of the topics.
+        procs.start([a.bridge, "--port", str(a.port + 2)] + common + sec("shooter"),
+                    "bridge_robot.log")
+        robot_log = os.path.join(a.work, "bridge_robot.log")
+        check(tf.wait_log(robot_log, "listening on ws://", 30), "the bridge as 'shooter' listens")
+        text = open(robot_log).read()
+        refused = [t for t in tb.EXPECTED_TOPICS if f"channel /{prefix}{t} not offered" in text]
+        expect = ["goal_pose", "initialpose", "ffrs/plan_request", "ffrs/hazard_zones",
+                  "ffrs/mission", "hose/pose", "markers", "tf_static"]
+        check(sorted(refused) == sorted(expect) and "Not Allowed By Security" in text and
+              "10 channels" in text and "no markers and no map frame" in text,
+              f"the robot identity's bridge offers the 10 channels it may read (refused: {refused})")
+        procs.procs[-1].send_signal(2)
+        procs.procs[-1].wait(10)
 
         # unsecured: a bridge without credentials sees nothing of the secured domain.
         procs.start([a.bridge, "--port", str(a.port + 2), "--no-markers"] + common,

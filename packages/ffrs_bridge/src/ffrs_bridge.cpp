@@ -189,20 +189,30 @@ class Bridge {
  public:
   explicit Bridge(const Options& o)
       : opt_(o), participant_(static_cast<dds_domainid_t>(o.domain), o.security) {
-    uint32_t id = 1;
     for (const auto& t : ffrs::topics::kAll) {
       const dds_topic_descriptor_t* desc = descriptor(t.dds_type);
       std::string err;
       auto schema = ffrs::bridge::ros2msg_schema(t.ros_type, &err);
       if (!desc || !schema) throw std::runtime_error("topic " + std::string(t.name) + ": " + err);
       auto ch = std::make_unique<Channel>();
-      ch->info = {id++, "/" + o.prefix + t.name, "cdr", t.ros_type, *schema, "ros2msg"};
+      // Channel ids are 1 + the index in channels_.
+      const auto id = static_cast<uint32_t>(channels_.size() + 1);
+      ch->info = {id, "/" + o.prefix + t.name, "cdr", t.ros_type, *schema, "ros2msg"};
       ch->desc = desc;
       ch->role = role_of(t);
       const auto spec = ffrs::dds::default_qos(t.profile);
       ch->cache_depth = spec.transient_local ? std::min<std::size_t>(spec.depth, kMaxCached) : 0;
-      ch->reader = participant_.reader(desc, ffrs::dds::ros_topic(o.prefix, t.name),
-                                       ffrs::topics::reader_qos(spec));
+      try {
+        ch->reader = participant_.reader(desc, ffrs::dds::ros_topic(o.prefix, t.name),
+                                         ffrs::topics::reader_qos(spec));
+      } catch (const ffrs::dds::DdsError& e) {
+        // An identity whose permissions do not let it read a topic: that channel is not
+        // offered, the others are.
+        if (!o.security.enabled()) throw;
+        std::fprintf(stderr, "ffrs_bridge: warning: channel %s not offered: %s\n",
+                     ch->info.topic.c_str(), e.what());
+        continue;
+      }
       channels_.push_back(std::move(ch));
     }
     if (o.allow_publish) create_command_writers();

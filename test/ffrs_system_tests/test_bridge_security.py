@@ -10,7 +10,8 @@ scripts/make_keystore.sh (identities hq, planner, bridge); a secured planner and
              the plan of hq's goal, the markers drawing that plan and the static map frame,
              all over secured DDS; it offers no clientPublish;
   command    the bridge as `hq` (allowed to command) with --allow-publish: a goal published
-             by the client is planned by the secured planner;
+             by the client is planned by the secured planner; without --water-source a fire
+             on /clicked_point is refused with a status naming it;
   robot      the bridge as a robot identity (shooter) offers the channels its permissions let
              it read (10 of 18), warns naming each one refused, and publishes no markers;
   unsecured  a bridge without credentials on the secured domain receives no map.
@@ -120,6 +121,7 @@ def main():
               "the bridge as 'hq' with --allow-publish listens, publishing allowed")
         tb.run_client(a, "publish", a.port + 1, prefix, "sec_publish",
                       ["--start", "%g,%g,%g" % tb.PUB_START, "--goal", "%g,%g,%g" % tb.PUB_GOAL])
+        tb.run_client(a, "nofire", a.port + 1, prefix, "sec_nofire")
 
         # robot: a robot identity reads only part of the topics.
         procs.start([a.bridge, "--port", str(a.port + 2)] + common + sec("shooter"),

@@ -12,6 +12,8 @@
 //              then served.
 //   nopublish  against a server without --allow-publish: no clientPublish capability, and an
 //              advertise or message data gets an error status.
+//   nofire     against a server with --allow-publish but no --water-source: advertising
+//              /clicked_point gets an error status naming the missing water source.
 //   fire       advertises /clicked_point (geometry_msgs/msg/PointStamped, cdr), publishes --fire
 //              x,y and waits for the bridge's info status naming the mission, that mission's
 //              final status (planned or rejected), its routes and the markers drawing them;
@@ -358,7 +360,17 @@ async function fire() {
   });
 }
 
-const modes = { observe, publish, bad, nopublish, fire };
+async function nofire() {
+  const ws = await rawClient();
+  const info = await ws.next("serverInfo");
+  check(info && info.capabilities.includes("clientPublish"), "the server offers clientPublish");
+  await ws.next("advertise");
+  await expectStatus(ws, () => ws.send(JSON.stringify({ op: "advertise", channels: [{ id: 1, topic: "/clicked_point", encoding: "cdr", schemaName: "geometry_msgs/msg/PointStamped" }] })), "fires need a water source", "a fire without a water source");
+  ws.close();
+  finish({});
+}
+
+const modes = { observe, publish, bad, nopublish, fire, nofire };
 if (!modes[args.mode]) {
   console.error(`unknown --mode ${args.mode}`);
   process.exit(2);

@@ -3,7 +3,10 @@ project(ffrs_dds VERSION 0.1.0 LANGUAGES CXX)
 
 find_package(ffrs_cmake REQUIRED)
 # OpenSSL: keystore checks before DDS Security starts (security.cpp).
-ffrs_package(DEPENDS ffrs_core ffrs_io ffrs_interfaces CycloneDDS yaml-cpp CLI11 OpenSSL)
+ffrs_package(DEPENDS CycloneDDS yaml-cpp CLI11 OpenSSL)
+find_package(ffrs_core REQUIRED)
+find_package(ffrs_io REQUIRED)
+find_package(ffrs_interfaces REQUIRED)
 
 # The adapter library: RAII over the Cyclone C API, QoS profiles, conversions, configuration,
 # and the planner component itself.

@@ -6,7 +6,10 @@ project(ffrs_fastdds_client VERSION 0.1.0 LANGUAGES C CXX)
 # coordinator (--mission: poses and Mission, MissionStatus and the four routes back).
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_package(DEPENDS ffrs_core ffrs_io ffrs_interfaces)
+ffrs_package()
+find_package(ffrs_core REQUIRED)
+find_package(ffrs_io REQUIRED)
+find_package(ffrs_interfaces REQUIRED)
 
 # Everything but main(), shared by the executable and the unit tests.
 add_library(ffrs_fastdds_client_lib STATIC

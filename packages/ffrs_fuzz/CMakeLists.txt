@@ -8,7 +8,12 @@ project(ffrs_fuzz VERSION 0.1.0 LANGUAGES C CXX)
 #    over its seed corpus test/fuzz/<target>/ (regression test of every seed and reproducer).
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_package(DEPENDS ffrs_core ffrs_io ffrs_interfaces ffrs_dds CycloneDDS ffrs_bridge)
+ffrs_package(DEPENDS CycloneDDS)
+find_package(ffrs_core REQUIRED)
+find_package(ffrs_io REQUIRED)
+find_package(ffrs_interfaces REQUIRED)
+find_package(ffrs_dds REQUIRED)
+find_package(ffrs_bridge REQUIRED)
 option(FFRS_FUZZ "Build libFuzzer fuzzers (needs clang) instead of corpus replay programs" OFF)
 
 set(FFRS_FUZZ_CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/../../test/fuzz" CACHE PATH "Seed corpora")

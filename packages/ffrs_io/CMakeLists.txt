@@ -4,7 +4,8 @@ project(ffrs_io VERSION 0.1.0 LANGUAGES CXX)
 # File formats of the ffrs benchmark: map_server maps, problems, path CSVs and SVG plots.
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_package(DEPENDS ffrs_core yaml-cpp)
+ffrs_package(DEPENDS yaml-cpp)
+find_package(ffrs_core REQUIRED)
 
 add_library(ffrs_io
   src/csv_io.cpp

@@ -2,7 +2,9 @@ cmake_minimum_required(VERSION 3.16)
 project(ffrs_tools VERSION 0.1.0 LANGUAGES CXX)
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_package(DEPENDS ffrs_core ffrs_io CLI11 Threads)
+ffrs_package(DEPENDS CLI11 Threads)
+find_package(ffrs_core REQUIRED)
+find_package(ffrs_io REQUIRED)
 
 # The default map ships in the repository's config/ and is installed with the tools.
 get_filename_component(FFRS_REPO_CONFIG ${CMAKE_CURRENT_SOURCE_DIR}/../../config ABSOLUTE)

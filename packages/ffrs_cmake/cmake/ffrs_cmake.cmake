@@ -4,7 +4,9 @@
 #       The start of every ffrs package after find_package(ffrs_cmake): the default build type,
 #       CTest and GNUInstallDirs, and find_package(<package> REQUIRED) for each of DEPENDS.
 #       yaml-cpp among them also sets FFRS_YAML to its target (yaml-cpp::yaml-cpp from 0.8,
-#       plain yaml-cpp in Debian 12's 0.7).
+#       plain yaml-cpp in Debian 12's 0.7). DEPENDS is for packages from outside the workspace:
+#       colcon orders the workspace by the find_package() calls it reads in each CMakeLists.txt,
+#       so a package finds the ffrs packages it needs with find_package() there.
 #   ffrs_default_build_type()
 #       Release unless the caller chose a build type (or uses a multi-config generator).
 #   ffrs_warnings(<target>...)

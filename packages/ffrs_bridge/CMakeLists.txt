@@ -2,16 +2,10 @@ cmake_minimum_required(VERSION 3.16)
 project(ffrs_bridge VERSION 0.1.0 LANGUAGES CXX)
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_default_build_type()
-
-include(CTest)
-include(GNUInstallDirs)
+ffrs_package(DEPENDS CycloneDDS CLI11 Threads)
 find_package(ffrs_dds REQUIRED)
 find_package(ffrs_interfaces REQUIRED)
-find_package(CycloneDDS REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(Threads REQUIRED)
 # websocketpp and standalone asio are header-only (Debian: libwebsocketpp-dev, libasio-dev).
 find_path(FFRS_WEBSOCKETPP_INCLUDE websocketpp/server.hpp REQUIRED)
 find_path(FFRS_ASIO_INCLUDE asio.hpp REQUIRED)

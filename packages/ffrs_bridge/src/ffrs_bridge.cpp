@@ -924,8 +924,8 @@ int main(int argc, char** argv) {
   app.set_config("--config", "",
                  "read these options from a file (TOML / INI: allow-publish = true, port = 8765; "
                  "command-line options win)");
-  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--prefix", o.prefix, "topic prefix after rt/ (test isolation)");
+  ffrs::dds::add_participant_options(app, &o.domain, &o.prefix, &o.security,
+                                     "topic prefix after rt/ (test isolation)");
   app.add_option("--address", o.address, "address to listen on (loopback by default)");
   app.add_option("--port", o.port, "WebSocket port")->check(CLI::Range(1, 65535));
   app.add_flag("--allow-publish", o.allow_publish,
@@ -954,7 +954,6 @@ int main(int argc, char** argv) {
   app.add_option("--max-client-buffer", max_buffered_mib,
                  "[MiB] data waiting for one client beyond which its messages are dropped")
       ->check(CLI::Range(1, 1024));
-  ffrs::dds::add_security_options(app, &o.security);
   CLI11_PARSE(app, argc, argv);
   o.max_buffered = static_cast<std::size_t>(max_buffered_mib) << 20;
   std::vector<double> v;

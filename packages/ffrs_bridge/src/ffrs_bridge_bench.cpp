@@ -48,6 +48,7 @@
 #include <websocketpp/config/asio_no_tls_client.hpp>
 
 #include "ffrs_bridge/protocol.hpp"
+#include "ffrs_dds/cli_security.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_interfaces/topics.hpp"
 #include "nav_msgs/msg/OccupancyGrid.h"
@@ -439,8 +440,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"latency", "clients"}));
   app.add_option("--bridge", bridge, "ffrs_bridge executable (default: beside this tool)");
   app.add_option("--url", url, "use a running bridge instead (ws://host:port; no memory figures)");
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--prefix", prefix, "topic prefix after rt/");
+  ffrs::dds::add_participant_options(app, &domain, &prefix, nullptr);
   app.add_option("--port", port, "WebSocket port of the bridge started")
       ->check(CLI::Range(1, 65535));
   app.add_option("--bridge-log", bridge_log, "file for the started bridge's output");

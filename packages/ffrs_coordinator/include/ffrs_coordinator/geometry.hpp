@@ -38,7 +38,11 @@ std::vector<Point2> corners(const OrientedRect& r);
  * @brief Exact overlap test of two oriented rectangles by the separating-axis theorem.
  *
  * The four edge normals of the two rectangles are the only candidate axes. Touching (a gap of
- * exactly 0 on every axis) counts as overlap, like the core's collision checker.
+ * exactly 0 on every axis) counts as overlap, like the core's collision checker. That checker
+ * (ffrs_core/collision_checker.hpp) tests a footprint against grid cells, axis-aligned squares
+ * whose projections it folds into its hot loop; this test is for two robots' footprints, and
+ * rect_separation() also gives their gap. The independent checker in ffrs_core/path_metrics.hpp
+ * keeps a test of its own on purpose.
  * @return true when the closed rectangles intersect
  */
 bool rects_overlap(const OrientedRect& a, const OrientedRect& b);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ffrs_coordinator/geometry.hpp"
+#include "ffrs_core/polyline.hpp"
 
 namespace ffrs::coordinator {
 
@@ -18,24 +19,14 @@ Point2 coupling_point(const Footprint& shooter, const Pose2D& pose) {
 }
 
 bool polyline_curvature(const Path& p, double* max_kappa, double* max_menger) {
+  // The core's definitions (ffrs_core/polyline.hpp): a degenerate segment is +infinity in both.
   double mk = 0.0, mm = 0.0;
+  for (double k : discrete_curvature(p)) mk = std::max(mk, k);
+  for (double k : menger_curvature(p)) mm = std::max(mm, k);
   bool ok = true;
-  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
-    const double ax = p[i].x - p[i - 1].x, ay = p[i].y - p[i - 1].y;
-    const double bx = p[i + 1].x - p[i].x, by = p[i + 1].y - p[i].y;
-    const double la = std::hypot(ax, ay), lb = std::hypot(bx, by);
-    if (la < 1e-9 || lb < 1e-9) {
-      ok = false;
-      mk = mm = std::numeric_limits<double>::infinity();
-      break;
-    }
-    const double cross = ax * by - ay * bx;
-    const double dphi = std::atan2(std::abs(cross), ax * bx + ay * by);
-    mk = std::max(mk, dphi / la);
-    const double lc = std::hypot(p[i + 1].x - p[i - 1].x, p[i + 1].y - p[i - 1].y);
-    mm = std::max(mm, lc > 0 ? 2.0 * std::abs(cross) / (la * lb * lc)
-                             : std::numeric_limits<double>::infinity());
-  }
+  for (std::size_t i = 1; i < p.size(); ++i)
+    if (std::hypot(p[i].x - p[i - 1].x, p[i].y - p[i - 1].y) < kDegenerateSegment) ok = false;
+  if (!ok) mk = mm = std::numeric_limits<double>::infinity();
   if (max_kappa) *max_kappa = mk;
   if (max_menger) *max_menger = mm;
   return ok;

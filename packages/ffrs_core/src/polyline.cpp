@@ -45,6 +45,21 @@ double length_of(const std::vector<P>& p) {
 
 std::vector<double> discrete_curvature(const std::vector<Point2>& x) { return curvature_of(x); }
 std::vector<double> discrete_curvature(const Path& path) { return curvature_of(path); }
+std::vector<double> menger_curvature(const Path& p) {
+  const std::size_t n = p.size();
+  std::vector<double> kappa(n, 0.0);
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double ax = p[i].x - p[i - 1].x, ay = p[i].y - p[i - 1].y;
+    const double bx = p[i + 1].x - p[i].x, by = p[i + 1].y - p[i].y;
+    const double la = std::hypot(ax, ay), lb = std::hypot(bx, by);
+    const double lc = std::hypot(ax + bx, ay + by);
+    kappa[i] = la < kDegenerateSegment || lb < kDegenerateSegment || lc <= 0.0
+                   ? std::numeric_limits<double>::infinity()
+                   : 2.0 * std::fabs(ax * by - ay * bx) / (la * lb * lc);
+  }
+  return kappa;
+}
+
 std::vector<double> cumulative_arc_length(const std::vector<Point2>& x) { return arc_length_of(x); }
 std::vector<double> cumulative_arc_length(const Path& path) { return arc_length_of(path); }
 double polyline_length(const std::vector<Point2>& x) { return length_of(x); }

@@ -1,4 +1,5 @@
-// The one discrete curvature and arc length (polyline.hpp), on points and on paths.
+// The one discrete curvature, Menger curvature and arc length (polyline.hpp), on points and on
+// paths.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,6 +28,21 @@ TEST(Polyline, DegenerateSegmentOnEitherSideIsInfinite) {
   EXPECT_TRUE(std::isinf(k[1]));  // next segment degenerate
   EXPECT_TRUE(std::isinf(k[2]));  // previous segment degenerate
   EXPECT_EQ(k[3], 0.0);
+}
+
+TEST(Polyline, MengerCurvatureIsOneOverTheCircumradius) {
+  // Points on a circle of radius 5 m: every interior point has Menger curvature 0.2 1/m.
+  Path arc;
+  for (int k = 0; k < 8; ++k) arc.push_back({5.0 * std::cos(0.3 * k), 5.0 * std::sin(0.3 * k), 0});
+  const auto m = menger_curvature(arc);
+  ASSERT_EQ(m.size(), arc.size());
+  EXPECT_EQ(m.front(), 0.0);
+  EXPECT_EQ(m.back(), 0.0);
+  for (std::size_t i = 1; i + 1 < m.size(); ++i) EXPECT_NEAR(m[i], 0.2, 1e-12) << i;
+  // Straight: 0; a duplicated point or a reversal onto the previous point: +infinity.
+  EXPECT_EQ(menger_curvature(Path{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}})[1], 0.0);
+  EXPECT_TRUE(std::isinf(menger_curvature(Path{{0, 0, 0}, {1, 0, 0}, {1, 0, 0}})[1]));
+  EXPECT_TRUE(std::isinf(menger_curvature(Path{{0, 0, 0}, {1, 0, 0}, {0, 0, 0}})[1]));
 }
 
 TEST(Polyline, ShortInputs) {

@@ -29,6 +29,11 @@ std::vector<double> discrete_curvature(const std::vector<Point2>& x);
 /// @brief discrete_curvature() of the positions of a path [1/m].
 std::vector<double> discrete_curvature(const Path& path);
 
+/// @brief Menger curvature at every point of a path [1/m]: 1 / the radius of the circle through
+/// the point and its two neighbours, 2 |a x b| / (|a| |b| |a + b|) for the segments a, b; 0 at
+/// both ends, +infinity where a segment is degenerate or the neighbours coincide.
+std::vector<double> menger_curvature(const Path& path);
+
 /// @brief Cumulative arc length at every point, starting with 0 [m].
 std::vector<double> cumulative_arc_length(const std::vector<Point2>& x);
 /// @brief cumulative_arc_length() of the positions of a path [m].

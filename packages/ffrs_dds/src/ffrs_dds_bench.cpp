@@ -67,14 +67,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string prefix = "bench" + std::to_string(getpid()) + "/";
-  std::vector<std::string> args = {planner_exe, "--domain", std::to_string(domain), "--prefix",
-                                   prefix};
-  if (!config.empty()) args.insert(args.begin() + 1, {"--config", config});
-  std::vector<char*> av;
-  for (auto& a : args) av.push_back(a.data());
-  av.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, planner_exe.c_str(), nullptr, nullptr, av.data(), environ) != 0) {
+  const pid_t pid = ffrs::dds::spawn_planner(planner_exe, config, domain, prefix);
+  if (pid < 0) {
     std::fprintf(stderr, "ffrs_dds_bench: cannot start %s\n", planner_exe.c_str());
     return 2;
   }

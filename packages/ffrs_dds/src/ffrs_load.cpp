@@ -173,22 +173,8 @@ int main(int argc, char** argv) {
   const bool child = attach_pid == 0;
   pid_t pid = attach_pid;
   if (child) {
-    std::vector<std::string> args = {planner_exe, "--domain", std::to_string(domain), "--prefix",
-                                     prefix};
-    if (!config.empty()) args.insert(args.begin() + 1, {"--config", config});
-    std::vector<char*> av;
-    for (auto& a : args) av.push_back(a.data());
-    av.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    if (!planner_log.empty()) {
-      posix_spawn_file_actions_addopen(&fa, 1, planner_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                       0644);
-      posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    }
-    const int spawned = posix_spawn(&pid, planner_exe.c_str(), &fa, nullptr, av.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (spawned != 0) {
+    pid = ffrs::dds::spawn_planner(planner_exe, config, domain, prefix, planner_log);
+    if (pid < 0) {
       std::fprintf(stderr, "ffrs_load: cannot start %s\n", planner_exe.c_str());
       return 2;
     }

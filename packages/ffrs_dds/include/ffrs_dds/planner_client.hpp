@@ -6,11 +6,19 @@
  */
 #pragma once
 
+#include <sys/types.h>
+
 #include <string>
 
 #include "ffrs_dds/dds.hpp"
 
 namespace ffrs::dds {
+
+/// @brief Starts `planner_exe` (an ffrs_planner) on `domain` and `prefix`, with `config` when not
+/// empty, its stdout and stderr to `log_path` when not empty (else ours); returns its pid, or -1
+/// when it cannot be started.
+pid_t spawn_planner(const std::string& planner_exe, const std::string& config, int domain,
+                    const std::string& prefix, const std::string& log_path = "");
 
 /// @brief Endpoints of a planner client (entities owned by their participant).
 struct PlannerEndpoints {

@@ -16,6 +16,7 @@ find_package(ffrs_io REQUIRED)
 add_library(ffrs_coordinator
   src/fire.cpp
   src/fire_choice.cpp
+  src/fleet.cpp
   src/geometry.cpp
   src/hose.cpp
   src/hose_route.cpp
@@ -44,6 +45,7 @@ if(BUILD_TESTING)
   set(FFRS_COORDINATOR_MAP "${CMAKE_CURRENT_SOURCE_DIR}/../../config/maps/petrochem.yaml")
   add_executable(ffrs_coordinator_tests
     test/test_fire.cpp
+    test/test_fleet.cpp
     test/test_geometry.cpp
     test/test_hose.cpp
     test/test_mission_planner.cpp

@@ -109,6 +109,10 @@ const char* to_string(Rejection r) {
       return "hose_in_heat_zone";
     case Rejection::kNotBetter:
       return "not_better";
+    case Rejection::kBlockedByHose:
+      return "blocked_by_hose";
+    case Rejection::kNoReplan:
+      return "no_replan";
   }
   return "unknown";
 }

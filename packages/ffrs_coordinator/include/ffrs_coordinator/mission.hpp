@@ -139,6 +139,8 @@ enum class Rejection {
   kNoShootingPose,          ///< fire mission: no candidate pose meets every rule
   kHoseInHeatZone,          ///< the laid hose enters a hose keep-out (heat zone)
   kNotBetter,               ///< the shooter's route exceeded the request's approach_limit
+  kBlockedByHose,           ///< fleet: only routes across another pair's hose or shooter exist
+  kNoReplan,                ///< fleet: an invalidated mission cannot be planned again now
 };
 /// @brief Snake-case name of a rejection ("hose_too_short", ...).
 const char* to_string(Rejection r);

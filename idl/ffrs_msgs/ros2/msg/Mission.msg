@@ -13,3 +13,4 @@ float64 shooter_speed  # [m/s], 0: default
 float64 hose_speed     # [m/s], 0: default
 bool has_fire          # true: the coordinator chooses the shooting pose, target is ignored
 Fire fire
+string pair_id         # the robot pair to send; "": the coordinator assigns a free pair

@@ -18,3 +18,11 @@ Fire fire
 float64 robot_zone_radius    # [m] radiant flux above the robots' limit inside
 float64 hose_zone_radius     # [m] radiant flux above the hose's limit inside
 ShootingCandidate[] candidates  # final status only
+string pair_id            # the pair the mission is assigned to ("": none)
+uint32 revision           # plan revision: 1 the first plan, +1 per published replan; 0 none
+string revision_reason    # why the current revision was planned
+float64 shooter_progress   # [m] along the shooter's route (projection of its pose)
+float64 shooter_deviation  # [m] of the shooter's pose from its route
+float64 hose_progress      # [m] along the hose robot's route, or its rollback
+float64 hose_deviation     # [m] of the hose robot's pose from that route
+bool hose_on_rollback      # the hose robot is past its route, on the rollback

@@ -3,3 +3,5 @@ std_msgs/Header header
 string mission_id
 float64 hose_start_delay  # [s]
 ScheduleSample[] samples
+string pair_id     # the pair of the mission
+uint32 revision    # plan revision (MissionStatus.revision)

@@ -126,8 +126,7 @@ std::optional<GridMap> with_fleet_obstacles(const GridMap& map, const FleetObsta
       const int j1 = std::min(map.height() - 1, map.cell_y(std::max(a.y, b.y) + r));
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i)
-          if (seg_dist2(map.cell_center(i, j), a, b, nullptr) <= r * r)
-            cells[map.index(i, j)] = 1;
+          if (seg_dist2(map.cell_center(i, j), a, b, nullptr) <= r * r) cells[map.index(i, j)] = 1;
     }
   }
   for (const FleetObstacles::Parked& pk : obs.parked) {
@@ -237,8 +236,8 @@ std::vector<int> assign_pairs(const std::vector<std::vector<double>>& cost,
 struct FleetPlanner::PairState {
   std::optional<ActiveMission> active;
   Track shooter, hose;
-  bool shooter_off = false, hose_off = false;  // left the route (reported once)
-  std::unique_ptr<MissionPlanner> planner;     // map + zones + other pairs' obstacles
+  bool shooter_off = false, hose_off = false;    // left the route (reported once)
+  std::unique_ptr<MissionPlanner> planner;       // map + zones + other pairs' obstacles
   std::unique_ptr<MissionPlanner> free_planner;  // map + zones only (diagnosis)
   bool dirty = true, free_dirty = true;
 };
@@ -412,9 +411,10 @@ MissionPlan FleetPlanner::plan(std::size_t pair, const MissionRequest& request,
   }
   if (who.empty()) who = "another pair's laid hose or parked shooter";
   out.rejection = Rejection::kBlockedByHose;
-  out.reason = "blocked by another pair: every plan found crosses the laid hose or the shooter "
-               "of " +
-               who + "; with them in the way: " + out.reason;
+  out.reason =
+      "blocked by another pair: every plan found crosses the laid hose or the shooter "
+      "of " +
+      who + "; with them in the way: " + out.reason;
   return out;
 }
 
@@ -526,7 +526,7 @@ FleetPlanner::Assignment FleetPlanner::assign(const std::vector<MissionRequest>&
     } else {
       why = "no free pair left: the other fires took the pairs that can reach it (" +
             std::string(params_.objective == AssignObjective::kWorst ? "least worst"
-                                                                      : "least total") +
+                                                                     : "least total") +
             " time until water flows)";
     }
     for (const std::string& f : fails[r]) why += "; " + f;
@@ -554,6 +554,12 @@ FleetPlanner::Replan FleetPlanner::replan(std::size_t pair, const std::string& r
   if (!s.active) return r;
   r.mission_id = s.active->mission_id;
   r.reason = reason;
+  if (!s.active->has_request) {
+    r.plan.state = MissionState::kRejected;
+    r.plan.rejection = Rejection::kNoReplan;
+    r.plan.reason = "no replan: the plan was restored from a state file without its request";
+    return r;
+  }
   if (s.hose.on_rollback) {
     r.plan.state = MissionState::kRejected;
     r.plan.rejection = Rejection::kNoReplan;

@@ -216,9 +216,9 @@ TEST_F(FleetPlant, BlockedRouteIsReplannedAndTheOtherMissionKeptBitForBit) {
 }
 
 TEST_F(FleetPlant, RobotLeavingItsRouteIsDetectedOnce) {
-  ASSERT_GE(fleet->assign({target_mission("west", {60.0, 80.0, deg(90)}, {35.0, 10.0})}, {0})
-                .pair_of[0],
-            0);
+  ASSERT_GE(
+      fleet->assign({target_mission("west", {60.0, 80.0, deg(90)}, {35.0, 10.0})}, {0}).pair_of[0],
+      0);
   const fc::ActiveMission& m = *fleet->active(0);
   const Pose2D on = m.shooter[m.shooter.size() / 3];
   EXPECT_FALSE(fleet->set_pose(0, true, on));

@@ -172,15 +172,31 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
       {"time_budget", number(&fp.time_budget)},
       {"improve_time_budget", number(&fp.improve_time_budget)},
       {"exhaustive", boolean(&fp.exhaustive)}};
-  const std::map<std::string, Setter> top{{"dds", section(&dds_f)},
-                                          {"topics", section(&topic_f)},
-                                          {"frame_id", text(&cfg->frame_id)},
-                                          {"shooter", section(&shooter.fields)},
-                                          {"hose", section(&hose.fields)},
-                                          {"mission", section(&mission_f)},
-                                          {"fire", section(&fire_f)},
-                                          {"state_file", text(&cfg->state_file)},
-                                          {"mission_retention", number(&cfg->mission_retention)}};
+  YAML::Node pairs_node;
+  std::string objective = "total";
+  auto& fl = cfg->fleet;
+  const std::map<std::string, Setter> fleet_f{{"hose_keepout", number(&fl.hose_keepout)},
+                                              {"parked_inflation", number(&fl.parked_inflation)},
+                                              {"deviation_limit", number(&fl.deviation_limit)},
+                                              {"progress_period", number(&cfg->progress_period)},
+                                              {"objective", text(&objective)}};
+  const std::map<std::string, Setter> top{
+      {"dds", section(&dds_f)},
+      {"topics", section(&topic_f)},
+      {"frame_id", text(&cfg->frame_id)},
+      {"shooter", section(&shooter.fields)},
+      {"hose", section(&hose.fields)},
+      {"mission", section(&mission_f)},
+      {"fire", section(&fire_f)},
+      {"state_file", text(&cfg->state_file)},
+      {"mission_retention", number(&cfg->mission_retention)},
+      {"fleet", section(&fleet_f)},
+      {"pairs", [&pairs_node](const YAML::Node& n, const std::string& key, std::string* e) {
+         if (!n.IsSequence() || n.size() == 0)
+           return fail(e, "key '" + key + "': expected a list of pairs");
+         pairs_node = n;
+         return true;
+       }}};
   std::string err;
   try {
     const YAML::Node root = YAML::Load(yaml_text);
@@ -229,6 +245,74 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
   std::string merr;
   if (!coordinator::validate(m, &merr)) return fail(error, "mission: " + merr);
   if (!check_fire_angles(fp, error)) return false;
+  if (objective != "total" && objective != "worst")
+    return fail(error, "key 'fleet.objective': 'total' or 'worst'");
+  fl.objective = objective == "worst" ? coordinator::AssignObjective::kWorst
+                                      : coordinator::AssignObjective::kTotal;
+  if (!coordinator::validate(fl, &merr)) return fail(error, "key 'fleet." + merr);
+  if (!(cfg->progress_period >= 0 && cfg->progress_period <= 3600))
+    return fail(error, "key 'fleet.progress_period': must be in [0, 3600] s");
+  if (pairs_node.IsSequence()) {
+    std::vector<PairConfig> pairs;
+    for (std::size_t k = 0; k < pairs_node.size(); ++k) {
+      const std::string at = "pairs[" + std::to_string(k) + "]";
+      PairConfig pc;
+      pc.spec.shooter_robot = m.shooter_robot;  // the top-level robots are the defaults
+      pc.spec.hose_robot = m.hose_robot;
+      RobotSection ps(&pc.spec.shooter_robot), ph(&pc.spec.hose_robot);
+      ps.fields["id"] = text(&pc.spec.shooter_id);
+      ph.fields["id"] = text(&pc.spec.hose_id);
+      const std::map<std::string, Setter> pair_f{{"id", text(&pc.spec.id)},
+                                                 {"shooter", section(&ps.fields)},
+                                                 {"hose", section(&ph.fields)}};
+      if (!pairs_node[k].IsMap()) return fail(error, "key '" + at + "': expected a map");
+      if (!read_map(pairs_node[k], at, pair_f, &err)) return fail(error, err);
+      if (!ps.finish((at + ".shooter").c_str(), base_dir, error) ||
+          !ph.finish((at + ".hose").c_str(), base_dir, error))
+        return false;
+      for (const auto& [name, robot] :
+           {std::pair<std::string, const RobotModel*>{at + ".shooter", &pc.spec.shooter_robot},
+            {at + ".hose", &pc.spec.hose_robot}}) {
+        std::string rerr;
+        if (!validate(*robot, &rerr)) return fail(error, "key '" + name + "': " + rerr);
+      }
+      for (const auto& [name, id] : {std::pair<const char*, std::string*>{"id", &pc.spec.id},
+                                     {"shooter.id", &pc.spec.shooter_id},
+                                     {"hose.id", &pc.spec.hose_id}}) {
+        if (id->empty() || id->size() > 64 || !valid_topic_name(*id + "/pose"))
+          return fail(error, "key '" + at + "." + name +
+                                 "': a non-empty name of at most 64 bytes that forms a valid "
+                                 "topic name ('" +
+                                 *id + "')");
+      }
+      if (pc.spec.shooter_id == pc.spec.hose_id)
+        return fail(error, "key '" + at + "': the shooter and the hose robot need different ids");
+      pc.topics = {pc.spec.shooter_id + "/pose",
+                   pc.spec.hose_id + "/pose",
+                   pc.spec.shooter_id + "/plan",
+                   pc.spec.hose_id + "/plan",
+                   pc.spec.hose_id + "/rollback_plan",
+                   pc.spec.hose_id + "/laid_hose",
+                   pc.spec.id + "/schedule"};
+      for (const PairConfig& o : pairs) {
+        if (o.spec.id == pc.spec.id)
+          return fail(error, "key '" + at + ".id': '" + pc.spec.id + "' is used by another pair");
+        for (const std::string* a : {&pc.spec.shooter_id, &pc.spec.hose_id})
+          if (*a == o.spec.shooter_id || *a == o.spec.hose_id)
+            return fail(error, "key '" + at + "': robot id '" + *a + "' is used by another pair");
+      }
+      pairs.push_back(std::move(pc));
+    }
+    if (pairs.size() > 16) return fail(error, "key 'pairs': at most 16 pairs");
+    cfg->pairs = std::move(pairs);
+    cfg->pairs_listed = true;
+  } else if (!cfg->pairs_listed) {
+    PairConfig pc;
+    pc.spec = {"pair1", "shooter", "hose", m.shooter_robot, m.hose_robot};
+    pc.topics = {t.shooter_pose,  t.hose_pose, t.shooter_plan, t.hose_plan,
+                 t.rollback_plan, t.laid_hose, t.schedule};
+    cfg->pairs = {std::move(pc)};
+  }
   // The remaining fire keys are named as in the YAML ("fire.range_min, range_max: ...").
   if (!coordinator::validate(fp, &merr)) return fail(error, "key " + merr);
   return true;

@@ -44,8 +44,42 @@ std::string with_summary(const std::string& reason, const PublishedPlan& plan) {
 
 }  // namespace
 
+namespace {
+
+std::vector<coordinator::PairSpec> specs_of(const CoordinatorConfig& cfg) {
+  std::vector<coordinator::PairSpec> out;
+  for (const PairConfig& p : cfg.pairs) out.push_back(p.spec);
+  return out;
+}
+
+/// The fleet's record of a published plan (for restoring it).
+coordinator::ActiveMission active_of(const PublishedPlan& p) {
+  coordinator::ActiveMission m;
+  m.mission_id = p.mission_id;
+  m.request = p.request;
+  m.has_request = p.has_request;
+  m.shooter = p.shooter;
+  m.hose = p.hose;
+  m.rollback = p.rollback;
+  m.laid_hose = p.laid_hose;
+  m.revision = p.revision;
+  m.revision_reason = p.revision_reason;
+  m.time_to_water = p.time_to_water;
+  return m;
+}
+
+std::string fmt1(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", v);
+  return b;
+}
+
+}  // namespace
+
 CoordinatorNode::CoordinatorNode(const CoordinatorConfig& cfg)
-    : cfg_(cfg), participant_(static_cast<dds_domainid_t>(cfg.domain_id), cfg.security) {
+    : cfg_(cfg),
+      participant_(static_cast<dds_domainid_t>(cfg.domain_id), cfg.security),
+      fleet_(specs_of(cfg), cfg.mission, cfg.fleet) {
   using dds::ros_topic;
   const std::string& pre = cfg_.topic_prefix;
   const auto& t = cfg_.topics;
@@ -53,30 +87,40 @@ CoordinatorNode::CoordinatorNode(const CoordinatorConfig& cfg)
                                    topics::kMission.profile);
   map_r_ = participant_.reader(&nav_msgs_msg_dds__OccupancyGrid__desc, ros_topic(pre, t.map),
                                topics::reader_qos(topics::qos(topics::kMap.profile)));
-  shooter_pose_r_ =
-      participant_.reader(&geometry_msgs_msg_dds__PoseStamped__desc, ros_topic(pre, t.shooter_pose),
-                          topics::kShooterPose.profile);
-  hose_pose_r_ = participant_.reader(&geometry_msgs_msg_dds__PoseStamped__desc,
-                                     ros_topic(pre, t.hose_pose), topics::kHosePose.profile);
   zones_r_ =
       participant_.reader(&ffrs_msgs_msg_dds__HazardZones__desc, ros_topic(pre, t.hazard_zones),
                           topics::reader_qos(topics::qos(topics::kHazardZones.profile)));
   status_w_ = participant_.writer(&ffrs_msgs_msg_dds__MissionStatus__desc,
                                   ros_topic(pre, t.mission_status), topics::kMissionStatus.profile);
-  schedule_w_ = participant_.writer(&ffrs_msgs_msg_dds__Schedule__desc, ros_topic(pre, t.schedule),
-                                    topics::kSchedule.profile);
-  shooter_plan_w_ = participant_.writer(
-      &nav_msgs_msg_dds__Path__desc, ros_topic(pre, t.shooter_plan), topics::kShooterPlan.profile);
-  hose_plan_w_ = participant_.writer(&nav_msgs_msg_dds__Path__desc, ros_topic(pre, t.hose_plan),
-                                     topics::kHosePlan.profile);
-  rollback_w_ = participant_.writer(&nav_msgs_msg_dds__Path__desc, ros_topic(pre, t.rollback_plan),
-                                    topics::kRollbackPlan.profile);
-  laid_w_ = participant_.writer(&nav_msgs_msg_dds__Path__desc, ros_topic(pre, t.laid_hose),
-                                topics::kLaidHose.profile);
   waitset_ = dds::check(dds_create_waitset(participant_.get()), "dds_create_waitset");
   guard_ = dds::check(dds_create_guardcondition(participant_.get()), "dds_create_guardcondition");
   dds::check(dds_waitset_attach(waitset_, guard_, 0), "attach guard");
-  for (dds_entity_t r : {mission_r_, map_r_, shooter_pose_r_, hose_pose_r_, zones_r_}) {
+  std::vector<dds_entity_t> readers = {mission_r_, map_r_, zones_r_};
+  for (const PairConfig& pc : cfg_.pairs) {
+    PairIo io;
+    const auto& pt = pc.topics;
+    io.shooter_pose_r =
+        participant_.reader(&geometry_msgs_msg_dds__PoseStamped__desc,
+                            ros_topic(pre, pt.shooter_pose), topics::kShooterPose.profile);
+    io.hose_pose_r = participant_.reader(&geometry_msgs_msg_dds__PoseStamped__desc,
+                                         ros_topic(pre, pt.hose_pose), topics::kHosePose.profile);
+    io.schedule_w = participant_.writer(&ffrs_msgs_msg_dds__Schedule__desc,
+                                        ros_topic(pre, pt.schedule), topics::kSchedule.profile);
+    io.shooter_plan_w =
+        participant_.writer(&nav_msgs_msg_dds__Path__desc, ros_topic(pre, pt.shooter_plan),
+                            topics::kShooterPlan.profile);
+    io.hose_plan_w = participant_.writer(&nav_msgs_msg_dds__Path__desc,
+                                         ros_topic(pre, pt.hose_plan), topics::kHosePlan.profile);
+    io.rollback_w =
+        participant_.writer(&nav_msgs_msg_dds__Path__desc, ros_topic(pre, pt.rollback_plan),
+                            topics::kRollbackPlan.profile);
+    io.laid_w = participant_.writer(&nav_msgs_msg_dds__Path__desc, ros_topic(pre, pt.laid_hose),
+                                    topics::kLaidHose.profile);
+    readers.push_back(io.shooter_pose_r);
+    readers.push_back(io.hose_pose_r);
+    io_.push_back(io);
+  }
+  for (dds_entity_t r : readers) {
     const dds_entity_t rc = dds::check(dds_create_readcondition(r, DDS_ANY_STATE), "readcondition");
     dds::check(dds_waitset_attach(waitset_, rc, r), "attach read condition");
   }
@@ -84,6 +128,12 @@ CoordinatorNode::CoordinatorNode(const CoordinatorConfig& cfg)
 }
 
 CoordinatorNode::~CoordinatorNode() = default;
+
+int CoordinatorNode::pair_of_mission(const std::string& id) const {
+  for (std::size_t p = 0; p < io_.size(); ++p)
+    if (!io_[p].current_mission.empty() && io_[p].current_mission == id) return static_cast<int>(p);
+  return -1;
+}
 
 void CoordinatorNode::restore_state() {
   if (cfg_.state_file.empty()) return;
@@ -101,24 +151,39 @@ void CoordinatorNode::restore_state() {
   if (::access(cfg_.state_file.c_str(), F_OK) != 0) {
     std::fprintf(stderr, "ffrs_coordinator: no state file '%s' yet: starting without a plan\n",
                  cfg_.state_file.c_str());
-  } else if (auto p = load_published_plan(cfg_.state_file, &err)) {
-    published_ = std::move(*p);
-    // The ledger is written before every status: a plan it records as superseded stays so.
-    if (auto it = ledger_.find(published_->mission_id);
-        it != ledger_.end() && it->second.state == MissionState::kSuperseded)
-      published_->current = false;
-    // A superseded plan set stays unpublished: no robot may receive it again.
-    if (published_->current) {
-      const std::string failed = publish_plan(*published_);
-      if (!failed.empty())
-        std::fprintf(stderr, "ffrs_coordinator: republishing the restored plan: %s\n",
-                     failed.c_str());
-      current_mission_ = published_->mission_id;
+  } else if (auto plans = load_state(cfg_.state_file, &err)) {
+    for (PublishedPlan& p : *plans) {
+      int pair = p.pair_id.empty() ? 0 : fleet_.pair_index(p.pair_id);
+      if (pair < 0) {
+        std::fprintf(stderr,
+                     "ffrs_coordinator: the state file's plan of mission %s is for pair '%s', "
+                     "which the configuration has not: not restored\n",
+                     p.mission_id.c_str(), p.pair_id.c_str());
+        continue;
+      }
+      PairIo& io = io_[static_cast<std::size_t>(pair)];
+      if (io.published && io.published->current) continue;  // one plan per pair
+      p.pair_id = cfg_.pairs[static_cast<std::size_t>(pair)].spec.id;
+      // The ledger is written before every status: a plan it records as superseded stays so.
+      if (auto it = ledger_.find(p.mission_id);
+          it != ledger_.end() && (it->second.state == MissionState::kSuperseded ||
+                                  it->second.state == MissionState::kRejected))
+        p.current = false;
+      io.published = std::move(p);
+      const PublishedPlan& pub = *io.published;
+      // A superseded plan set stays unpublished: no robot may receive it again.
+      if (pub.current) {
+        const std::string failed = publish_plan(io, pub);
+        if (!failed.empty())
+          std::fprintf(stderr, "ffrs_coordinator: republishing the restored plan: %s\n",
+                       failed.c_str());
+        io.current_mission = pub.mission_id;
+        fleet_.set_active(static_cast<std::size_t>(pair), active_of(pub));
+      }
+      publish_status(pub.mission_id,
+                     pub.current ? MissionState::kPlanned : MissionState::kSuperseded,
+                     with_summary("restored from the state file after a restart", pub), &pub, pair);
     }
-    publish_status(published_->mission_id,
-                   published_->current ? MissionState::kPlanned : MissionState::kSuperseded,
-                   with_summary("restored from the state file after a restart", *published_),
-                   &*published_);
   } else {
     std::fprintf(stderr, "ffrs_coordinator: %s; ignored, starting without a plan\n", err.c_str());
   }
@@ -144,7 +209,7 @@ void CoordinatorNode::remember(const std::string& id, MissionState state,
     it = ledger_.emplace(id, MissionRecord{id, state, false, reason}).first;
     ledger_order_.push_back(id);
     while (ledger_order_.size() > static_cast<std::size_t>(cfg_.mission_retention)) {
-      if (ledger_order_.front() != current_mission_) ledger_.erase(ledger_order_.front());
+      if (pair_of_mission(ledger_order_.front()) < 0) ledger_.erase(ledger_order_.front());
       ledger_order_.pop_front();
     }
   }
@@ -164,13 +229,17 @@ void CoordinatorNode::remember(const std::string& id, MissionState state,
 }
 
 void CoordinatorNode::save_state() {
-  if (cfg_.state_file.empty() || !published_) return;
+  if (cfg_.state_file.empty()) return;
+  std::vector<PublishedPlan> plans;
+  for (const PairIo& io : io_)
+    if (io.published) plans.push_back(*io.published);
+  if (plans.empty()) return;
   std::string err;
-  if (!save_published_plan(cfg_.state_file, *published_, &err))
+  if (!fleet::save_state(cfg_.state_file, plans, &err))
     std::fprintf(stderr, "ffrs_coordinator: state not saved: %s\n", err.c_str());
 }
 
-std::string CoordinatorNode::publish_plan(const PublishedPlan& p) {
+std::string CoordinatorNode::publish_plan(const PairIo& io, const PublishedPlan& p) {
   std::string failed;  // the first write that failed, with DDS's reason
   auto write_path = [&](dds_entity_t w, const Path& path, const char* what) {
     std::vector<geometry_msgs_msg_dds__PoseStamped_> storage;
@@ -179,10 +248,10 @@ std::string CoordinatorNode::publish_plan(const PublishedPlan& p) {
     const dds_return_t rc = dds_write(w, &msg);
     if (rc < 0 && failed.empty()) failed = std::string(what) + ": " + dds_strretcode(rc);
   };
-  write_path(shooter_plan_w_, p.shooter, "shooter route");
-  write_path(hose_plan_w_, p.hose, "hose robot route");
-  write_path(rollback_w_, p.rollback, "rollback");
-  write_path(laid_w_, p.laid_hose, "laid hose");
+  write_path(io.shooter_plan_w, p.shooter, "shooter route");
+  write_path(io.hose_plan_w, p.hose, "hose robot route");
+  write_path(io.rollback_w, p.rollback, "rollback");
+  write_path(io.laid_w, p.laid_hose, "laid hose");
   std::vector<ffrs_msgs_msg_dds__ScheduleSample_> samples;
   for (const auto& s : p.schedule) samples.push_back({s.t, s.s_shooter, s.s_hose, s.gap});
   ffrs_msgs_msg_dds__Schedule_ sch{};
@@ -194,14 +263,17 @@ std::string CoordinatorNode::publish_plan(const PublishedPlan& p) {
   sch.samples._buffer = samples.data();
   sch.samples._length = sch.samples._maximum = static_cast<uint32_t>(samples.size());
   sch.samples._release = false;
-  const dds_return_t rc = dds_write(schedule_w_, &sch);
+  sch.pair_id = const_cast<char*>(p.pair_id.c_str());
+  sch.revision = p.revision;
+  const dds_return_t rc = dds_write(io.schedule_w, &sch);
   if (rc < 0 && failed.empty()) failed = std::string("schedule: ") + dds_strretcode(rc);
   return failed;
 }
 
 int CoordinatorNode::run() {
-  std::fprintf(stderr, "ffrs_coordinator: domain %d, missions on rt/%s%s\n", cfg_.domain_id,
-               cfg_.topic_prefix.c_str(), cfg_.topics.mission.c_str());
+  std::fprintf(stderr, "ffrs_coordinator: domain %d, missions on rt/%s%s, %zu pair%s\n",
+               cfg_.domain_id, cfg_.topic_prefix.c_str(), cfg_.topics.mission.c_str(), io_.size(),
+               io_.size() == 1 ? "" : "s");
   while (true) {
     const dds_return_t n = dds_waitset_wait(waitset_, nullptr, 0, held_wait());
     if (n < 0) return 1;
@@ -214,7 +286,22 @@ int CoordinatorNode::run() {
   return 0;
 }
 
+bool CoordinatorNode::ready() const { return waiting_for().empty(); }
+
+std::string CoordinatorNode::waiting_for() const {
+  if (!fleet_.has_map()) return "the map";
+  for (std::size_t p = 0; p < io_.size(); ++p) {
+    const bool s = fleet_.track(p, true).pose.has_value();
+    const bool h = fleet_.track(p, false).pose.has_value();
+    if (s && h) continue;
+    if (io_.size() == 1) return !s ? "the shooter's pose" : "the hose robot's pose";
+    return "the pose of " + (!s ? cfg_.pairs[p].spec.shooter_id : cfg_.pairs[p].spec.hose_id);
+  }
+  return "";
+}
+
 void CoordinatorNode::take_inputs() {
+  std::string world_change;  // why every active mission is re-checked
   dds::take_each<nav_msgs_msg_dds__OccupancyGrid_>(map_r_, [&](const auto& m) {
     std::string err;
     auto grid = dds::grid_from_msg(m, cfg_.map_limits, &err);
@@ -222,82 +309,107 @@ void CoordinatorNode::take_inputs() {
       std::fprintf(stderr, "ffrs_coordinator: map rejected: %s\n", err.c_str());
       return;
     }
-    map_ = std::make_shared<const MapContext>(std::move(*grid));
-    planner_ = std::make_unique<coordinator::MissionPlanner>(map_, cfg_.mission, zones_);
-    if (!planner_->config_error().empty())
-      std::fprintf(stderr, "ffrs_coordinator: missions on this map are refused: %s\n",
-                   planner_->config_error().c_str());
+    fleet_.set_map(std::make_shared<const MapContext>(std::move(*grid)));
+    if (!fleet_.zones().empty() && !fleet_.set_zones(fleet_.zones(), &err))
+      std::fprintf(stderr, "ffrs_coordinator: missions on this map are refused: zones: %s\n",
+                   err.c_str());
+    world_change = "map update";
   });
-  dds::take_each<ffrs_msgs_msg_dds__HazardZones_>(zones_r_, [&](const auto& m) { take_zones(m); });
-  auto pose_of = [&](const geometry_msgs_msg_dds__PoseStamped_& m, std::optional<Pose2D>* out,
-                     const char* who) {
-    std::string err;
-    auto p = dds::pose_from_msg(m.pose, &err);
-    if (!p || !dds::frame_matches(m.header.frame_id, cfg_.frame_id)) {
-      std::fprintf(stderr, "ffrs_coordinator: %s pose rejected: %s\n", who,
-                   p ? "unknown frame" : err.c_str());
-      return;
+  dds::take_each<ffrs_msgs_msg_dds__HazardZones_>(zones_r_, [&](const auto& m) {
+    if (take_zones(m) && world_change.empty()) world_change = "hazard zones changed";
+  });
+  std::vector<std::pair<std::size_t, std::string>> left;  // robots that left their routes
+  for (std::size_t p = 0; p < io_.size(); ++p) {
+    for (const bool shooter : {true, false}) {
+      const char* who = shooter ? "shooter" : "hose";
+      const std::string& rid = shooter ? cfg_.pairs[p].spec.shooter_id : cfg_.pairs[p].spec.hose_id;
+      dds::take_each<geometry_msgs_msg_dds__PoseStamped_>(
+          shooter ? io_[p].shooter_pose_r : io_[p].hose_pose_r, [&](const auto& m) {
+            std::string err;
+            auto q = dds::pose_from_msg(m.pose, &err);
+            if (!q || !dds::frame_matches(m.header.frame_id, cfg_.frame_id)) {
+              std::fprintf(stderr, "ffrs_coordinator: %s pose rejected: %s\n",
+                           io_.size() == 1 ? who : rid.c_str(), q ? "unknown frame" : err.c_str());
+              return;
+            }
+            if (fleet_.set_pose(p, shooter, *q))
+              left.emplace_back(p, "robot " + rid + " left its route (" +
+                                       fmt1(fleet_.track(p, shooter).progress.deviation) +
+                                       " m from it)");
+          });
     }
-    *out = *p;
-  };
-  dds::take_each<geometry_msgs_msg_dds__PoseStamped_>(
-      shooter_pose_r_, [&](const auto& m) { pose_of(m, &shooter_pose_, "shooter"); });
-  dds::take_each<geometry_msgs_msg_dds__PoseStamped_>(
-      hose_pose_r_, [&](const auto& m) { pose_of(m, &hose_pose_, "hose"); });
-  // Missions: only the newest is planned; every older one is superseded. Each is validated
-  // while its strings are on loan.
+  }
+  // Missions. Each is validated while its strings are on loan.
   std::vector<MissionIntake> missions;
   dds::take_each<ffrs_msgs_msg_dds__Mission_>(mission_r_, [&](const auto& m) {
     missions.push_back(mission_request_from_msg(m, cfg_.frame_id));
   });
-  const std::string newest = missions.empty() ? std::string() : missions.back().id;
-  // A copy of the same mission (a client writing it again) supersedes nothing.
-  if (held_ && !missions.empty() && held_->mission.id != newest) {
-    publish_status(held_->mission.status_id, MissionState::kSuperseded,
-                   "superseded by a newer mission");
-    held_.reset();
-  }
-  for (std::size_t k = 0; k + 1 < missions.size(); ++k)
-    if (missions[k].id != newest)
-      publish_status(missions[k].status_id, MissionState::kSuperseded,
+  auto planned_before = [&](const std::string& id) {
+    const auto known = ledger_.find(id);
+    return known != ledger_.end() && known->second.planned;
+  };
+  auto hold = [&](MissionIntake m) {
+    for (HeldMission& h : held_)
+      if (h.mission.id == m.id) {  // a copy: held since the first
+        h.mission = std::move(m);
+        return;
+      }
+    char why[200];
+    std::snprintf(why, sizeof why, "held for up to %.1f s: waiting for %s", cfg_.map_wait,
+                  waiting_for().c_str());
+    const auto fire = m.request ? fire_only(*m.request) : std::nullopt;
+    publish_status(m.status_id, MissionState::kAccepted, why, fire ? &*fire : nullptr);
+    held_.push_back({std::move(m), std::chrono::steady_clock::now()});
+  };
+  if (io_.size() == 1) {
+    // One pair: only the newest mission is planned; every older one is superseded.
+    const std::string newest = missions.empty() ? std::string() : missions.back().id;
+    // A copy of the same mission (a client writing it again) supersedes nothing.
+    if (!held_.empty() && !missions.empty() && held_.front().mission.id != newest) {
+      publish_status(held_.front().mission.status_id, MissionState::kSuperseded,
                      "superseded by a newer mission");
-  // A mission id planned before is answered at once (it is never planned again).
-  const auto known = ledger_.find(newest);
-  const bool planned_before = known != ledger_.end() && known->second.planned;
-  if (!missions.empty() && missions.back().request && !ready() && cfg_.map_wait > 0 &&
-      !planned_before) {
-    // A valid mission is held until the map and both poses are in, or map_wait has passed
-    // (counted from the first copy of the mission).
-    const bool again = held_ && held_->mission.id == newest;
-    const auto received = again ? held_->received : std::chrono::steady_clock::now();
-    held_ = HeldMission{std::move(missions.back()), received};
-    if (!again) {
-      char why[160];
-      std::snprintf(
-          why, sizeof why, "held for up to %.1f s: waiting for %s", cfg_.map_wait,
-          !map_ ? "the map" : (!shooter_pose_ ? "the shooter's pose" : "the hose robot's pose"));
-      const auto fire = held_->mission.request ? fire_only(*held_->mission.request) : std::nullopt;
-      publish_status(held_->mission.status_id, MissionState::kAccepted, why,
-                     fire ? &*fire : nullptr);
+      held_.clear();
     }
-    return;
+    for (std::size_t k = 0; k + 1 < missions.size(); ++k)
+      if (missions[k].id != newest)
+        publish_status(missions[k].status_id, MissionState::kSuperseded,
+                       "superseded by a newer mission");
+    if (!missions.empty()) {
+      MissionIntake m = std::move(missions.back());
+      missions.clear();
+      if (m.request && !ready() && cfg_.map_wait > 0 && !planned_before(m.id))
+        hold(std::move(m));
+      else
+        missions.push_back(std::move(m));
+    }
+  } else {
+    std::vector<MissionIntake> now;
+    for (MissionIntake& m : missions) {
+      if (m.request && !ready() && cfg_.map_wait > 0 && !planned_before(m.id))
+        hold(std::move(m));
+      else
+        now.push_back(std::move(m));
+    }
+    missions = std::move(now);
   }
-  if (!missions.empty()) {
-    handle_mission(missions.back());
-    return;
+  if (!held_.empty() && (ready() || held_wait() == 0)) {
+    for (HeldMission& h : held_) missions.push_back(std::move(h.mission));
+    held_.clear();
   }
-  if (held_ && (ready() || held_wait() == 0)) {
-    const HeldMission h = std::move(*held_);
-    held_.reset();
-    handle_mission(h.mission);
-  }
+  if (!missions.empty()) handle_missions(std::move(missions));
+  // The world changed or a robot left its route: re-check, replan what is invalidated.
+  if (!world_change.empty()) apply_replans(fleet_.recheck(world_change));
+  for (const auto& [p, why] : left)
+    if (fleet_.active(p)) apply_replans({fleet_.replan(p, why)});
+  publish_progress();
 }
 
 dds_duration_t CoordinatorNode::held_wait() const {
-  if (!held_) return DDS_INFINITY;
-  const auto end =
-      held_->received + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(cfg_.map_wait));
+  if (held_.empty()) return DDS_INFINITY;
+  auto first = held_.front().received;
+  for (const HeldMission& h : held_) first = std::min(first, h.received);
+  const auto end = first + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(cfg_.map_wait));
   const auto left = end - std::chrono::steady_clock::now();
   if (left <= std::chrono::steady_clock::duration::zero()) return 0;
   return std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
@@ -307,106 +419,278 @@ bool CoordinatorNode::newer_mission_waiting() {
   return dds::any_unread<ffrs_msgs_msg_dds__Mission_>(mission_r_, [](const auto&) { return true; });
 }
 
-void CoordinatorNode::handle_mission(const MissionIntake& mission) {
-  const std::string& id = mission.id;
-  if (mission.id != mission.status_id) {  // the id itself is invalid
-    publish_status(mission.status_id, MissionState::kRejected, mission.reason);
-    return;
+void CoordinatorNode::supersede(std::size_t pair, const std::string& reason) {
+  PairIo& io = io_[pair];
+  if (io.current_mission.empty()) return;
+  // State first: a crash right after the status must not bring the superseded plan back.
+  if (io.published && io.published->mission_id == io.current_mission) {
+    io.published->current = false;
+    save_state();
   }
-  if (published_ && published_->mission_id == id && published_->current) {
-    // Planned before (possibly by this coordinator before a restart): the published plan
-    // stands; planning again could publish a different, conflicting plan under the same id.
-    if (!current_mission_.empty() && current_mission_ != id)
-      publish_status(current_mission_, MissionState::kSuperseded, "superseded by mission " + id);
-    current_mission_ = id;
-    publish_status(
-        id, MissionState::kPlanned,
-        with_summary("already planned: the published plan of this mission stands", *published_),
-        &*published_);
-    return;
-  }
-  if (auto it = ledger_.find(id); it != ledger_.end() && it->second.planned) {
-    // Planned before and superseded since: a mission id is planned once (its routes were
-    // published and may be in the robots' hands); a new plan needs a new id.
-    publish_status(id, MissionState::kSuperseded,
-                   "already planned and superseded since: a mission id is planned once, send it "
-                   "under a new id");
-    return;
-  }
-  if (!current_mission_.empty() && current_mission_ != id) {
-    // State first: a crash right after the status must not bring the superseded plan back.
-    if (published_ && published_->mission_id == current_mission_) {
-      published_->current = false;
-      save_state();
-    }
-    publish_status(current_mission_, MissionState::kSuperseded, "superseded by mission " + id);
-  }
-  current_mission_.clear();
-  if (!mission.request) {  // accepted only once valid
-    publish_status(id, MissionState::kRejected, mission.reason);
-    return;
-  }
-  const auto fire = fire_only(*mission.request);
-  publish_status(id, MissionState::kAccepted, "", fire ? &*fire : nullptr);
-  char within[48];
-  std::snprintf(within, sizeof within, " (waited %.1f s)", cfg_.map_wait);
-  if (!map_ || !planner_) {
-    publish_status(
-        id, MissionState::kRejected,
-        "no map received yet on " + dds::ros_topic(cfg_.topic_prefix, cfg_.topics.map) + within,
-        fire ? &*fire : nullptr);
-    return;
-  }
-  if (!shooter_pose_ || !hose_pose_) {
-    publish_status(id, MissionState::kRejected,
-                   std::string("no pose received yet for the ") +
-                       (!shooter_pose_ ? "water-shooting robot" : "hose-extension robot") + within,
-                   fire ? &*fire : nullptr);
-    return;
-  }
-  MissionRequest rq = *mission.request;
-  rq.shooter_pose = *shooter_pose_;
-  rq.hose_pose = *hose_pose_;
-  plan_and_publish(rq);
+  const std::string id = io.current_mission;
+  io.current_mission.clear();
+  fleet_.clear_active(pair);
+  publish_status(id, MissionState::kSuperseded, reason, nullptr, static_cast<int>(pair));
 }
 
-void CoordinatorNode::plan_and_publish(const MissionRequest& rq) {
-  const std::string& id = rq.mission_id;
-  const auto fire = fire_only(rq);
-  publish_status(id, MissionState::kPlanning, "", fire ? &*fire : nullptr);
-  const MissionPlan plan = planner_->plan(rq, [this] { return newer_mission_waiting(); });
-  if (plan.state != MissionState::kPlanned) {
-    PublishedPlan figures = published_plan_of(plan);  // the status carries the figures
-    if (rq.fire && !figures.has_fire) {               // rejected before the fire's report was made
-      figures.has_fire = true;
-      figures.fire = *rq.fire;
+void CoordinatorNode::handle_missions(std::vector<MissionIntake> missions) {
+  const bool single = io_.size() == 1;
+  char within[48];
+  std::snprintf(within, sizeof within, " (waited %.1f s)", cfg_.map_wait);
+  std::vector<std::pair<std::size_t, MissionIntake>> named;  // (pair, mission)
+  std::vector<MissionIntake> unnamed;
+  std::vector<std::string> seen;
+  for (MissionIntake& m : missions) {
+    const std::string& id = m.id;
+    if (std::find(seen.begin(), seen.end(), id) != seen.end()) continue;  // a copy
+    seen.push_back(id);
+    if (m.id != m.status_id) {  // the id itself is invalid
+      publish_status(m.status_id, MissionState::kRejected, m.reason);
+      continue;
     }
-    publish_status(id,
-                   plan.rejection == coordinator::Rejection::kCancelled ? MissionState::kSuperseded
-                                                                        : MissionState::kRejected,
-                   plan.reason, &figures);
+    if (const int p = pair_of_mission(id); p >= 0) {
+      // Planned before (possibly by this coordinator before a restart): the published plan
+      // stands; planning again could publish a different, conflicting plan under the same id.
+      const PairIo& io = io_[static_cast<std::size_t>(p)];
+      publish_status(
+          id, MissionState::kPlanned,
+          with_summary("already planned: the published plan of this mission stands", *io.published),
+          &*io.published, p);
+      continue;
+    }
+    if (auto it = ledger_.find(id); it != ledger_.end() && it->second.planned) {
+      // Planned before and superseded since: a mission id is planned once (its routes were
+      // published and may be in the robots' hands); a new plan needs a new id.
+      publish_status(id, MissionState::kSuperseded,
+                     "already planned and superseded since: a mission id is planned once, send "
+                     "it under a new id");
+      continue;
+    }
+    if (single) supersede(0, "superseded by mission " + id);
+    if (!m.request) {  // accepted only once valid
+      publish_status(id, MissionState::kRejected, m.reason);
+      continue;
+    }
+    if (!m.pair_id.empty()) {
+      const int p = fleet_.pair_index(m.pair_id);
+      if (p < 0) {
+        std::string list;
+        for (const PairConfig& pc : cfg_.pairs) list += (list.empty() ? "" : ", ") + pc.spec.id;
+        publish_status(
+            id, MissionState::kRejected,
+            "invalid request: unknown pair '" + m.pair_id + "' (the pairs: " + list + ")");
+        continue;
+      }
+      named.emplace_back(static_cast<std::size_t>(p), std::move(m));
+    } else if (single) {
+      named.emplace_back(0, std::move(m));
+    } else {
+      unnamed.push_back(std::move(m));
+    }
+  }
+  // Two missions of one batch for the same pair: the later one.
+  for (std::size_t k = 0; k < named.size(); ++k)
+    for (std::size_t j = k + 1; j < named.size(); ++j)
+      if (named[j].first == named[k].first) {
+        publish_status(named[k].second.id, MissionState::kSuperseded,
+                       "superseded by mission " + named[j].second.id + " for the same pair");
+        named.erase(named.begin() + static_cast<std::ptrdiff_t>(k));
+        --k;
+        break;
+      }
+  auto fire_of = [](const MissionIntake& m) { return fire_only(*m.request); };
+  auto all = [&](auto f) {
+    for (auto& [p, m] : named) f(m, static_cast<int>(p));
+    for (auto& m : unnamed) f(m, -1);
+  };
+  all([&](MissionIntake& m, int p) {
+    if (p >= 0) supersede(static_cast<std::size_t>(p), "superseded by mission " + m.id);
+    const auto fire = fire_of(m);
+    publish_status(m.id, MissionState::kAccepted, "", fire ? &*fire : nullptr, p);
+  });
+  if (!fleet_.has_map()) {
+    all([&](MissionIntake& m, int) {
+      const auto fire = fire_of(m);
+      publish_status(
+          m.id, MissionState::kRejected,
+          "no map received yet on " + dds::ros_topic(cfg_.topic_prefix, cfg_.topics.map) + within,
+          fire ? &*fire : nullptr);
+    });
     return;
   }
-  PublishedPlan pub = published_plan_of(plan);
-  dds::now(&pub.sec, &pub.nanosec);
-  published_ = std::move(pub);
-  // State first: a crash right after publishing must not leave robots with a plan that the
-  // restarted coordinator does not know.
-  save_state();
-  const std::string failed = publish_plan(*published_);
-  current_mission_ = id;
-  if (!failed.empty()) {
-    // The robots may hold part of the plan: say so rather than report it planned.
-    publish_status(id, MissionState::kRejected, "writing the plan failed (" + failed + ")",
-                   &*published_);
-    return;
+  bool planned_any = false;
+  auto finish = [&](const MissionIntake& m, const coordinator::FleetPlanner::Assignment& a,
+                    std::size_t k, bool prefer_plan_reason) {
+    const MissionPlan& plan = a.plans[k];
+    if (a.pair_of[k] >= 0) {
+      const std::size_t p = static_cast<std::size_t>(a.pair_of[k]);
+      PublishedPlan pub = published_plan_of(plan);
+      dds::now(&pub.sec, &pub.nanosec);
+      const coordinator::ActiveMission& am = *fleet_.active(p);
+      pub.pair_id = cfg_.pairs[p].spec.id;
+      pub.revision = am.revision;
+      pub.revision_reason = am.revision_reason;
+      pub.has_request = true;
+      pub.request = am.request;
+      io_[p].published = std::move(pub);
+      io_[p].current_mission = m.id;
+      // State first: a crash right after publishing must not leave robots with a plan that
+      // the restarted coordinator does not know.
+      save_state();
+      const std::string failed = publish_plan(io_[p], *io_[p].published);
+      if (!failed.empty()) {
+        // The robots may hold part of the plan: say so rather than report it planned.
+        publish_status(m.id, MissionState::kRejected, "writing the plan failed (" + failed + ")",
+                       &*io_[p].published, static_cast<int>(p));
+        return;
+      }
+      planned_any = true;
+      const std::string& summary = io_[p].published->summary;
+      publish_status(m.id, MissionState::kPlanned,
+                     single ? summary
+                            : "pair " + cfg_.pairs[p].spec.id + " assigned" +
+                                  (summary.empty() ? "" : ": " + summary),
+                     &*io_[p].published, static_cast<int>(p));
+      return;
+    }
+    PublishedPlan figures = published_plan_of(plan);  // the status carries the figures
+    if (m.request->fire && !figures.has_fire) {       // rejected before the fire's report was made
+      figures.has_fire = true;
+      figures.fire = *m.request->fire;
+    }
+    const bool cancelled = plan.rejection == coordinator::Rejection::kCancelled;
+    std::string reason = prefer_plan_reason && !plan.reason.empty() ? plan.reason : a.why[k];
+    if (reason.empty()) reason = plan.reason;
+    publish_status(m.id, cancelled ? MissionState::kSuperseded : MissionState::kRejected,
+                   cancelled ? "cancelled: superseded by a newer mission" : reason, &figures);
+  };
+  const CancelFn cancel = [this, single] { return single && newer_mission_waiting(); };
+  for (auto& [p, m] : named) {
+    const auto fire = fire_of(m);
+    if (!fleet_.track(p, true).pose || !fleet_.track(p, false).pose) {
+      const bool s = !fleet_.track(p, true).pose;
+      publish_status(m.id, MissionState::kRejected,
+                     single ? std::string("no pose received yet for the ") +
+                                  (s ? "water-shooting robot" : "hose-extension robot") + within
+                            : "no pose received yet for " +
+                                  (s ? cfg_.pairs[p].spec.shooter_id : cfg_.pairs[p].spec.hose_id) +
+                                  " of pair " + cfg_.pairs[p].spec.id + within,
+                     fire ? &*fire : nullptr);
+      continue;
+    }
+    publish_status(m.id, MissionState::kPlanning, "", fire ? &*fire : nullptr, static_cast<int>(p));
+    const auto a = fleet_.assign({*m.request}, {p}, cancel);
+    finish(m, a, 0, true);
   }
-  // A fire mission says why it chose its shooting pose.
-  publish_status(id, MissionState::kPlanned, published_->summary, &*published_);
+  if (!unnamed.empty()) {
+    std::vector<std::size_t> free;
+    std::string busy;
+    for (std::size_t p = 0; p < io_.size(); ++p) {
+      if (io_[p].current_mission.empty())
+        free.push_back(p);
+      else
+        busy += (busy.empty() ? "" : ", ") + cfg_.pairs[p].spec.id + " (mission " +
+                io_[p].current_mission + ")";
+    }
+    if (free.empty()) {
+      for (const MissionIntake& m : unnamed) {
+        const auto fire = fire_of(m);
+        publish_status(m.id, MissionState::kRejected,
+                       "no free pair: every pair has an active mission (" + busy +
+                           "); name a pair to supersede its mission",
+                       fire ? &*fire : nullptr);
+      }
+    } else {
+      std::vector<MissionRequest> rqs;
+      for (const MissionIntake& m : unnamed) {
+        const auto fire = fire_of(m);
+        publish_status(m.id, MissionState::kPlanning, "", fire ? &*fire : nullptr);
+        rqs.push_back(*m.request);
+      }
+      const auto a = fleet_.assign(rqs, free);
+      for (std::size_t k = 0; k < unnamed.size(); ++k) finish(unnamed[k], a, k, false);
+    }
+  }
+  // A new hose may cross the remaining routes of the other pairs.
+  if (planned_any && io_.size() > 1) apply_replans(fleet_.recheck("another pair's new plan"));
+}
+
+void CoordinatorNode::apply_replans(const std::vector<coordinator::FleetPlanner::Replan>& rs) {
+  for (const auto& r : rs) {
+    const std::size_t p = r.pair;
+    PairIo& io = io_[p];
+    if (r.unchanged) {
+      std::fprintf(stderr,
+                   "ffrs_coordinator: [%s] re-checked (%s): the replan gives the same routes, "
+                   "nothing republished\n",
+                   r.mission_id.c_str(), r.reason.c_str());
+      continue;
+    }
+    if (!r.replanned) {
+      const std::uint32_t rev = io.published ? io.published->revision : 0;
+      const std::string reason = "no replan: revision " + std::to_string(rev) + " is invalid (" +
+                                 r.reason + ") and planning it again failed: " + r.plan.reason;
+      if (io.published) {
+        io.published->current = false;
+        save_state();
+      }
+      io.current_mission.clear();
+      fleet_.clear_active(p);
+      publish_status(r.mission_id, MissionState::kRejected, reason,
+                     io.published ? &*io.published : nullptr, static_cast<int>(p));
+      continue;
+    }
+    const coordinator::ActiveMission& am = *fleet_.active(p);
+    PublishedPlan pub = published_plan_of(r.plan);
+    dds::now(&pub.sec, &pub.nanosec);
+    pub.pair_id = cfg_.pairs[p].spec.id;
+    pub.revision = am.revision;
+    pub.revision_reason = am.revision_reason;
+    pub.has_request = true;
+    pub.request = am.request;
+    io.published = std::move(pub);
+    save_state();
+    const std::string failed = publish_plan(io, *io.published);
+    if (!failed.empty()) {
+      publish_status(r.mission_id, MissionState::kRejected,
+                     "writing the replan failed (" + failed + ")", &*io.published,
+                     static_cast<int>(p));
+      continue;
+    }
+    publish_status(r.mission_id, MissionState::kPlanned,
+                   "replanned, revision " + std::to_string(am.revision) + ": " + r.reason,
+                   &*io.published, static_cast<int>(p));
+  }
+}
+
+void CoordinatorNode::publish_progress() {
+  const auto now = std::chrono::steady_clock::now();
+  for (std::size_t p = 0; p < io_.size(); ++p) {
+    PairIo& io = io_[p];
+    if (io.current_mission.empty() || !io.published) continue;
+    const auto& ts = fleet_.track(p, true);
+    const auto& th = fleet_.track(p, false);
+    const double dev = std::max(ts.progress.deviation, th.progress.deviation);
+    if (std::abs(ts.progress.s - io.shown_s_shooter) < 0.5 &&
+        std::abs(th.progress.s - io.shown_s_hose) < 0.5 && std::abs(dev - io.shown_dev) < 0.5)
+      continue;
+    if (std::chrono::duration<double>(now - io.last_progress).count() < cfg_.progress_period)
+      continue;
+    io.last_progress = now;
+    io.shown_s_shooter = ts.progress.s;
+    io.shown_s_hose = th.progress.s;
+    io.shown_dev = dev;
+    publish_status(io.current_mission, MissionState::kPlanned,
+                   "under way: shooter " + fmt1(ts.progress.s) + " of " + fmt1(ts.progress.length) +
+                       " m, hose robot " + fmt1(th.progress.s) + " of " + fmt1(th.progress.length) +
+                       " m" + (th.on_rollback ? " (rollback)" : ""),
+                   &*io.published, static_cast<int>(p));
+  }
 }
 
 void CoordinatorNode::publish_status(const std::string& id, MissionState state,
-                                     const std::string& reason, const PublishedPlan* plan) {
+                                     const std::string& reason, const PublishedPlan* plan,
+                                     int pair) {
   remember(id, state, reason);  // before the status: a crash after it must not lose the state
   ffrs_msgs_msg_dds__MissionStatus_ st{};
   dds::now(&st.header.stamp.sec, &st.header.stamp.nanosec);
@@ -416,6 +700,22 @@ void CoordinatorNode::publish_status(const std::string& id, MissionState state,
   st.state_name = const_cast<char*>(coordinator::to_string(state));
   st.reason = const_cast<char*>(reason.c_str());
   st.shooting_pose.orientation.w = 1.0;  // a valid rotation also when there is no pose
+  std::string empty;
+  st.pair_id = const_cast<char*>(empty.c_str());
+  st.revision_reason = const_cast<char*>(empty.c_str());
+  if (pair >= 0) {
+    const std::size_t p = static_cast<std::size_t>(pair);
+    st.pair_id = const_cast<char*>(cfg_.pairs[p].spec.id.c_str());
+    const auto& ts = fleet_.track(p, true);
+    const auto& th = fleet_.track(p, false);
+    if (fleet_.active(p) && fleet_.active(p)->mission_id == id) {
+      st.shooter_progress = ts.progress.s;
+      st.shooter_deviation = ts.progress.deviation;
+      st.hose_progress = th.progress.s;
+      st.hose_deviation = th.progress.deviation;
+      st.hose_on_rollback = th.on_rollback;
+    }
+  }
   std::vector<ffrs_msgs_msg_dds__ShootingCandidate_> candidates;
   if (plan) {
     st.plan_ms = plan->plan_ms;
@@ -424,6 +724,10 @@ void CoordinatorNode::publish_status(const std::string& id, MissionState state,
     st.rollback_length = plan->rollback_length;
     st.hose_used = plan->hose_used;
     st.time_to_water = plan->time_to_water;
+    if (!plan->pair_id.empty()) {
+      st.revision = plan->revision;
+      st.revision_reason = const_cast<char*>(plan->revision_reason.c_str());
+    }
     if (plan->has_shooting_pose) {
       st.has_shooting_pose = true;
       st.shooting_pose = dds::pose_to_msg(plan->shooting_pose);
@@ -455,27 +759,23 @@ void CoordinatorNode::publish_status(const std::string& id, MissionState state,
                reason.empty() ? "" : ": ", reason.c_str());
 }
 
-void CoordinatorNode::take_zones(const ffrs_msgs_msg_dds__HazardZones_& msg) {
+bool CoordinatorNode::take_zones(const ffrs_msgs_msg_dds__HazardZones_& msg) {
   std::string err;
   auto zones = dds::zones_from_msg(msg, cfg_.frame_id, &err);
-  const std::string kept = "the previous " + std::to_string(zones_.size()) +
-                           (zones_.size() == 1 ? " zone is" : " zones are") + " kept";
+  const std::size_t n_old = fleet_.zones().size();
+  const std::string kept =
+      "the previous " + std::to_string(n_old) + (n_old == 1 ? " zone is" : " zones are") + " kept";
   if (!zones) {
     std::fprintf(stderr, "ffrs_coordinator: %s; %s\n", err.c_str(), kept.c_str());
-    return;
+    return false;
   }
-  if (map_) {
-    auto planner = std::make_unique<coordinator::MissionPlanner>(map_, cfg_.mission, *zones);
-    if (!planner->config_error().empty()) {
-      std::fprintf(stderr, "ffrs_coordinator: hazard zones refused: %s; %s\n",
-                   planner->config_error().c_str(), kept.c_str());
-      return;
-    }
-    planner_ = std::move(planner);
+  if (!fleet_.set_zones(*zones, &err)) {
+    std::fprintf(stderr, "ffrs_coordinator: hazard zones refused: %s; %s\n", err.c_str(),
+                 kept.c_str());
+    return false;
   }
-  zones_ = std::move(*zones);
   std::string list;
-  for (const Zone& z : zones_) {
+  for (const Zone& z : fleet_.zones()) {
     char one[160];
     if (z.kind == Zone::Kind::kCircle)
       std::snprintf(one, sizeof one, "%s'%s' circle (%.1f, %.1f) r %.1f m",
@@ -486,32 +786,35 @@ void CoordinatorNode::take_zones(const ffrs_msgs_msg_dds__HazardZones_& msg) {
                     dds::clip_text(z.id.c_str()).c_str(), z.polygon.size());
     list += one;
   }
-  std::fprintf(stderr, "ffrs_coordinator: hazard zones: %zu zone%s%s%s; %s\n", zones_.size(),
-               zones_.size() == 1 ? "" : "s", zones_.empty() ? "" : ": ", list.c_str(),
-               map_ ? "the next mission is planned with them" : "used once the map is in");
-  check_published_against_zones();
-}
-
-void CoordinatorNode::check_published_against_zones() const {
-  if (!published_ || !published_->current) return;
-  for (const Zone& z : zones_) {
-    for (const auto& [name, path] :
-         {std::pair<const char*, const Path*>{"shooter route", &published_->shooter},
-          {"hose robot route", &published_->hose},
-          {"rollback", &published_->rollback},
-          {"laid hose", &published_->laid_hose}}) {
-      const bool enters = std::any_of(path->begin(), path->end(), [&](const Pose2D& q) {
-        return zone_contains(z, {q.x, q.y});
-      });
-      if (enters) {
-        std::fprintf(stderr,
-                     "ffrs_coordinator: warning: the %s of the current mission %s enters hazard "
-                     "zone '%s': send a new mission\n",
-                     name, published_->mission_id.c_str(), dds::clip_text(z.id.c_str()).c_str());
-        break;
+  const std::size_t n = fleet_.zones().size();
+  std::fprintf(stderr, "ffrs_coordinator: hazard zones: %zu zone%s%s%s; %s\n", n, n == 1 ? "" : "s",
+               n == 0 ? "" : ": ", list.c_str(),
+               fleet_.has_map() ? "the next mission is planned with them, active ones re-checked"
+                                : "used once the map is in");
+  // Say which current plans enter a zone (they are re-checked and replanned next).
+  for (std::size_t p = 0; p < io_.size(); ++p) {
+    const auto& pub = io_[p].published;
+    if (!pub || !pub->current || io_[p].current_mission.empty()) continue;
+    for (const Zone& z : fleet_.zones()) {
+      for (const auto& [name, path] :
+           {std::pair<const char*, const Path*>{"shooter route", &pub->shooter},
+            {"hose robot route", &pub->hose},
+            {"rollback", &pub->rollback},
+            {"laid hose", &pub->laid_hose}}) {
+        const bool enters = std::any_of(path->begin(), path->end(), [&](const Pose2D& q) {
+          return zone_contains(z, {q.x, q.y});
+        });
+        if (enters) {
+          std::fprintf(stderr,
+                       "ffrs_coordinator: warning: the %s of the current mission %s enters hazard "
+                       "zone '%s': re-checking it\n",
+                       name, pub->mission_id.c_str(), dds::clip_text(z.id.c_str()).c_str());
+          break;
+        }
       }
     }
   }
+  return true;
 }
 
 }  // namespace ffrs::fleet

@@ -87,6 +87,13 @@ int main(int argc, char** argv) {
   app.add_option("--shooter-pose", shooter_s, "publish the shooter's pose x,y,yaw_deg first");
   app.add_option("--hose-pose", hose_s, "publish the hose robot's pose x,y,yaw_deg first");
   app.add_option("--id", id, "mission id");
+  std::string pair_id, shooter_id = "shooter", hose_id = "hose";
+  app.add_option("--pair", pair_id, "the robot pair to send (\"\": the coordinator assigns one)");
+  app.add_option("--shooter-id", shooter_id,
+                 "water-shooting robot id: its topics <id>/pose and <id>/plan (default shooter)");
+  app.add_option("--hose-id", hose_id,
+                 "hose robot id: <id>/pose, <id>/plan, <id>/rollback_plan, <id>/laid_hose "
+                 "(default hose)");
   app.add_option("--hose-length", hose_length, "[m] (0: 300)");
   app.add_option("--gap-min", gap_min, "[m] (0: default)");
   app.add_option("--gap-max", gap_max, "[m] (0: default)");
@@ -154,12 +161,12 @@ int main(int argc, char** argv) {
     const dds_entity_t st_r =
         p.reader(&ffrs_msgs_msg_dds__MissionStatus__desc,
                  ros_topic(prefix, topics::kMissionStatus.name), topics::kMissionStatus.profile);
-    const topics::Topic route_topics[] = {topics::kShooterPlan, topics::kHosePlan,
-                                          topics::kRollbackPlan, topics::kLaidHose};
+    const std::string route_names[] = {shooter_id + "/plan", hose_id + "/plan",
+                                       hose_id + "/rollback_plan", hose_id + "/laid_hose"};
     std::vector<dds_entity_t> route_r;
-    for (const topics::Topic& t : route_topics)
-      route_r.push_back(
-          p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, t.name), t.profile));
+    for (const std::string& t : route_names)
+      route_r.push_back(p.reader(&nav_msgs_msg_dds__Path__desc, ros_topic(prefix, t),
+                                 topics::kShooterPlan.profile));
     const dds_entity_t map_r = p.reader(&nav_msgs_msg_dds__OccupancyGrid__desc,
                                         ros_topic(prefix, topics::kMap.name), topics::kMap.profile);
     // Hazard zones, to check the routes against: optional (an identity that may not read them
@@ -176,24 +183,26 @@ int main(int argc, char** argv) {
       std::printf("timeout: no coordinator found\n");
       return 3;
     }
-    auto send_pose = [&](const topics::Topic& topic, const ffrs::Pose2D& pose) {
-      const dds_entity_t w = p.writer(&geometry_msgs_msg_dds__PoseStamped__desc,
-                                      ros_topic(prefix, topic.name), topic.profile);
+    auto send_pose = [&](const std::string& robot, const ffrs::Pose2D& pose) {
+      const dds_entity_t w =
+          p.writer(&geometry_msgs_msg_dds__PoseStamped__desc, ros_topic(prefix, robot + "/pose"),
+                   topics::kShooterPose.profile);
       if (!ffrs::dds::wait_for_readers(w, 1, timeout)) return false;
       auto m = ffrs::dds::pose_stamped_now(pose, "map");
       ffrs::dds::check(dds_write(w, &m), "dds_write pose");
       return dds_wait_for_acks(w, DDS_SECS(timeout)) == 0;
     };
-    if (!shooter_s.empty() && !send_pose(topics::kShooterPose, shooter)) return 3;
-    if (!hose_s.empty() && !send_pose(topics::kHosePose, hose)) return 3;
+    if (!shooter_s.empty() && !send_pose(shooter_id, shooter)) return 3;
+    if (!hose_s.empty() && !send_pose(hose_id, hose)) return 3;
     const dds_entity_t w =
         p.writer(&ffrs_msgs_msg_dds__Mission__desc, ros_topic(prefix, topics::kMission.name),
                  topics::kMission.profile);
     if (!ffrs::dds::wait_for_readers(w, 1, timeout)) return 3;
     ffrs_msgs_msg_dds__Mission_ m{};
     m.mission_id = id.data();
-    m.shooter_id = const_cast<char*>("shooter");
-    m.hose_id = const_cast<char*>("hose");
+    m.shooter_id = shooter_id.data();
+    m.hose_id = hose_id.data();
+    m.pair_id = pair_id.data();
     // A fire mission names the fire's frame in the target's header; its pose is not used.
     m.target = ffrs::dds::pose_stamped_now(target, "map");
     if (fire_mission) {
@@ -360,6 +369,8 @@ int main(int argc, char** argv) {
         final_state = st.state;    // the first final answer is the outcome
         std::printf("mission: %s\nstate: %s\n", id.c_str(), st.state_name);
         if (st.reason && st.reason[0]) std::printf("reason: %s\n", st.reason);
+        if (st.pair_id && st.pair_id[0])
+          std::printf("pair: %s, revision %u\n", st.pair_id, static_cast<unsigned>(st.revision));
         std::printf(
             "plan time: %.1f ms\nshooter route: %.1f m\nhose robot route: %.1f m\n"
             "rollback: %.1f m\nhose used: %.1f m\n",

@@ -17,6 +17,13 @@ MissionIntake mission_request_from_msg(const ffrs_msgs_msg_dds__Mission_& msg,
                 " bytes on one line";
     return in;
   }
+  in.pair_id = msg.pair_id ? std::string(msg.pair_id) : std::string();
+  if (in.pair_id.size() > 64 || in.pair_id.find_first_of("\r\n") != std::string::npos) {
+    in.reason = "invalid request: pair_id is " + std::to_string(in.pair_id.size()) +
+                " bytes or has line breaks; the limit is 64 bytes on one line";
+    in.pair_id.clear();
+    return in;
+  }
   const auto f = dds::mission_from_msg(msg, frame_id, &in.reason);
   if (!f) return in;
   coordinator::MissionRequest rq;

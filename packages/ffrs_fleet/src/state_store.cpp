@@ -103,12 +103,8 @@ bool write_atomically(const std::string& path, const std::string& text, std::str
   return true;
 }
 
-}  // namespace
-
-bool save_published_plan(const std::string& path, const PublishedPlan& plan, std::string* error) {
-  std::ostringstream os;
-  os << kStateMagic << '\n'
-     << "mission " << plan.mission_id << '\n'
+void write_plan_body(std::ostringstream& os, const PublishedPlan& plan) {
+  os << "mission " << plan.mission_id << '\n'
      << "current " << (plan.current ? 1 : 0) << '\n'
      << "stamp " << plan.sec << ' ' << plan.nanosec << '\n'
      << "figures " << hex(plan.plan_ms) << ' ' << hex(plan.shooter_length) << ' '
@@ -141,21 +137,15 @@ bool save_published_plan(const std::string& path, const PublishedPlan& plan, std
     os << hex(c.pose.x) << ' ' << hex(c.pose.y) << ' ' << hex(c.pose.yaw) << ' '
        << static_cast<int>(c.verdict) << '\n';
   os << "end\n";
-  return write_atomically(path, os.str(), error);
 }
 
-std::optional<PublishedPlan> load_published_plan(const std::string& path, std::string* error) {
-  std::ifstream f(path);
-  auto fail = [&](const std::string& why) -> std::optional<PublishedPlan> {
-    *error = "state file '" + path + "': " + why;
-    return std::nullopt;
+/// Reads the lines of one plan from "mission" to "end"; false with `why`.
+bool read_plan_body(std::istream& f, bool v1, PublishedPlan& p, std::string* why) {
+  auto fail = [&](const std::string& w) {
+    *why = w;
+    return false;
   };
-  if (!f) return fail("cannot be read");
   std::string line;
-  if (!std::getline(f, line) || (line != kStateMagic && line != kStateMagicV1))
-    return fail("not an ffrs coordinator state");
-  const bool v1 = line == kStateMagicV1;
-  PublishedPlan p;
   if (!std::getline(f, line) || line.rfind("mission ", 0) != 0) return fail("no mission line");
   p.mission_id = line.substr(8);
   if (p.mission_id.empty() || p.mission_id.size() > kMaxMissionIdLength)
@@ -239,7 +229,126 @@ std::optional<PublishedPlan> load_published_plan(const std::string& path, std::s
     }
   }
   if (!(f >> key) || key != "end") return fail("truncated (no end line)");
+  return true;
+}
+
+}  // namespace
+
+bool save_published_plan(const std::string& path, const PublishedPlan& plan, std::string* error) {
+  std::ostringstream os;
+  os << kStateMagic << '\n';
+  write_plan_body(os, plan);
+  return write_atomically(path, os.str(), error);
+}
+
+std::optional<PublishedPlan> load_published_plan(const std::string& path, std::string* error) {
+  std::ifstream f(path);
+  auto fail = [&](const std::string& why) -> std::optional<PublishedPlan> {
+    *error = "state file '" + path + "': " + why;
+    return std::nullopt;
+  };
+  if (!f) return fail("cannot be read");
+  std::string line;
+  if (!std::getline(f, line) || (line != kStateMagic && line != kStateMagicV1))
+    return fail("not an ffrs coordinator state");
+  PublishedPlan p;
+  std::string why;
+  if (!read_plan_body(f, line == kStateMagicV1, p, &why)) return fail(why);
   return p;
+}
+
+namespace {
+constexpr const char* kStateMagicV3 = "ffrs_coordinator_state 3";
+
+void write_text_block(std::ostringstream& os, const char* key, std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  os << key << ' ' << text.size() << '\n' << text << '\n';
+}
+
+bool read_text_block(std::istream& f, const char* key, std::string* out) {
+  std::string k;
+  std::size_t bytes = 0;
+  if (!(f >> k >> bytes) || k != key || bytes > 65536 || f.get() != '\n') return false;
+  out->assign(bytes, '\0');
+  return static_cast<bool>(f.read(out->data(), static_cast<std::streamsize>(bytes))) &&
+         f.get() == '\n';
+}
+}  // namespace
+
+bool save_state(const std::string& path, const std::vector<PublishedPlan>& plans,
+                std::string* error) {
+  std::ostringstream os;
+  os << kStateMagicV3 << '\n' << "plans " << plans.size() << '\n';
+  for (const PublishedPlan& p : plans) {
+    os << "pair " << p.pair_id << '\n' << "revision " << p.revision << '\n';
+    write_text_block(os, "revision_reason", p.revision_reason);
+    const coordinator::MissionRequest& r = p.request;
+    os << "request " << (p.has_request ? 1 : 0);
+    for (double v :
+         {r.shooter_pose.x, r.shooter_pose.y, r.shooter_pose.yaw, r.hose_pose.x, r.hose_pose.y,
+          r.hose_pose.yaw, r.target.x, r.target.y, r.target.yaw, r.water_source.x, r.water_source.y,
+          r.water_source_has_heading ? 1.0 : 0.0, r.water_source_yaw, r.hose_length, r.gap_min,
+          r.gap_max, r.shooter_speed, r.hose_speed})
+      os << ' ' << hex(v);
+    os << '\n';
+    write_plan_body(os, p);
+  }
+  os << "end\n";
+  return write_atomically(path, os.str(), error);
+}
+
+std::optional<std::vector<PublishedPlan>> load_state(const std::string& path, std::string* error) {
+  std::ifstream f(path);
+  using Out = std::optional<std::vector<PublishedPlan>>;
+  auto fail = [&](const std::string& why) -> Out {
+    *error = "state file '" + path + "': " + why;
+    return std::nullopt;
+  };
+  if (!f) return fail("cannot be read");
+  std::string line;
+  if (!std::getline(f, line)) return fail("not an ffrs coordinator state");
+  if (line == kStateMagic || line == kStateMagicV1) {
+    PublishedPlan p;
+    std::string why;
+    if (!read_plan_body(f, line == kStateMagicV1, p, &why)) return fail(why);
+    return std::vector<PublishedPlan>{std::move(p)};
+  }
+  if (line != kStateMagicV3) return fail("not an ffrs coordinator state");
+  std::string key;
+  std::size_t n = 0;
+  if (!(f >> key >> n) || key != "plans" || n > 1024) return fail("bad plans line");
+  std::vector<PublishedPlan> out;
+  for (std::size_t k = 0; k < n; ++k) {
+    PublishedPlan p;
+    const std::string at = "plan " + std::to_string(k + 1) + ": ";
+    if (!(f >> key) || key != "pair" || f.get() != ' ' || !std::getline(f, p.pair_id) ||
+        p.pair_id.empty() || p.pair_id.size() > 64)
+      return fail(at + "bad pair line");
+    if (!(f >> key >> p.revision) || key != "revision" || p.revision < 1)
+      return fail(at + "bad revision line");
+    if (!read_text_block(f, "revision_reason", &p.revision_reason))
+      return fail(at + "bad revision_reason");
+    int has = -1;
+    if (!(f >> key >> has) || key != "request" || (has != 0 && has != 1))
+      return fail(at + "bad request line");
+    p.has_request = has == 1;
+    coordinator::MissionRequest& r = p.request;
+    double heading = 0;
+    for (double* v : {&r.shooter_pose.x, &r.shooter_pose.y, &r.shooter_pose.yaw, &r.hose_pose.x,
+                      &r.hose_pose.y, &r.hose_pose.yaw, &r.target.x, &r.target.y, &r.target.yaw,
+                      &r.water_source.x, &r.water_source.y, &heading, &r.water_source_yaw,
+                      &r.hose_length, &r.gap_min, &r.gap_max, &r.shooter_speed, &r.hose_speed})
+      if (!read_double(f, v)) return fail(at + "bad request line");
+    r.water_source_has_heading = heading != 0.0;
+    std::getline(f, line);  // the rest of the request line
+    std::string why;
+    if (!read_plan_body(f, false, p, &why)) return fail(at + why);
+    r.mission_id = p.mission_id;
+    if (p.has_fire) r.fire = p.fire;
+    out.push_back(std::move(p));
+  }
+  if (!(f >> key) || key != "end") return fail("truncated (no end line)");
+  return out;
 }
 
 namespace {

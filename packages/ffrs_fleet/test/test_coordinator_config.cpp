@@ -202,3 +202,72 @@ TEST(CoordinatorConfig, BadFireKeysAreRejectedByName) {
   has("fire: {candidate_time_budget: 0}\n", "fire.candidate_time_budget");
   has("fire: {exhaustive: maybe}\n", "fire.exhaustive");
 }
+
+TEST(CoordinatorConfig, WithoutPairsOnePairOnTheClassicTopics) {
+  ff::CoordinatorConfig cfg;
+  std::string err;
+  ASSERT_TRUE(ff::load_coordinator_config(kConfigDir + "/coordinator.yaml", &cfg, &err)) << err;
+  ASSERT_EQ(cfg.pairs.size(), 1u);
+  const ff::PairConfig& p = cfg.pairs[0];
+  EXPECT_EQ(p.spec.id, "pair1");
+  EXPECT_EQ(p.topics.shooter_pose, "shooter/pose");
+  EXPECT_EQ(p.topics.hose_pose, "hose/pose");
+  EXPECT_EQ(p.topics.laid_hose, "hose/laid_hose");
+  EXPECT_EQ(p.topics.schedule, "ffrs/schedule");
+  // A later parse (the command line's --domain) keeps the pair.
+  ASSERT_TRUE(ff::parse_coordinator_config("dds: {domain_id: 7}\n", &cfg, &err)) << err;
+  EXPECT_EQ(cfg.pairs.size(), 1u);
+}
+
+TEST(CoordinatorConfig, PairsWithIdsProfilesAndTopicsPerRobot) {
+  ff::CoordinatorConfig cfg;
+  std::string err;
+  const std::string yaml =
+      "shooter: {length: 3.2, width: 2.0, rear_overhang: 0.5, kappa_max: 0.2}\n"
+      "fleet: {hose_keepout: 0.5, deviation_limit: 3.0, objective: worst}\n"
+      "pairs:\n"
+      "  - {id: alpha, shooter: {id: s1}, hose: {id: h1}}\n"
+      "  - id: bravo\n"
+      "    shooter: {id: s2, profile: profiles/water_shooter.yaml}\n"
+      "    hose: {id: h2, length: 4.0, width: 2.2, rear_overhang: 0.6, kappa_max: 0.18}\n";
+  ASSERT_TRUE(ff::parse_coordinator_config(yaml, &cfg, &err, kConfigDir)) << err;
+  ASSERT_EQ(cfg.pairs.size(), 2u);
+  EXPECT_EQ(cfg.pairs[0].spec.id, "alpha");
+  EXPECT_DOUBLE_EQ(cfg.pairs[0].spec.shooter_robot.footprint.length, 3.2);  // top-level default
+  EXPECT_EQ(cfg.pairs[0].topics.shooter_pose, "s1/pose");
+  EXPECT_EQ(cfg.pairs[0].topics.hose_plan, "h1/plan");
+  EXPECT_EQ(cfg.pairs[0].topics.rollback_plan, "h1/rollback_plan");
+  EXPECT_EQ(cfg.pairs[0].topics.schedule, "alpha/schedule");
+  EXPECT_DOUBLE_EQ(cfg.pairs[1].spec.hose_robot.footprint.length, 4.0);
+  EXPECT_DOUBLE_EQ(cfg.pairs[1].spec.hose_robot.kappa_max, 0.18);
+  EXPECT_DOUBLE_EQ(cfg.fleet.hose_keepout, 0.5);
+  EXPECT_DOUBLE_EQ(cfg.fleet.deviation_limit, 3.0);
+  EXPECT_EQ(cfg.fleet.objective, ffrs::coordinator::AssignObjective::kWorst);
+  EXPECT_TRUE(cfg.pairs_listed);
+  ASSERT_TRUE(ff::parse_coordinator_config("dds: {domain_id: 7}\n", &cfg, &err)) << err;
+  EXPECT_EQ(cfg.pairs.size(), 2u);
+}
+
+TEST(CoordinatorConfig, BadPairsAreNamed) {
+  EXPECT_NE(parse_error("pairs: []\n").find("pairs"), std::string::npos);
+  EXPECT_NE(
+      parse_error("pairs:\n  - {id: a, shooter: {id: s}, hose: {id: s}}\n").find("different ids"),
+      std::string::npos);
+  EXPECT_NE(parse_error("pairs:\n  - {id: a, shooter: {id: s1}, hose: {id: h1}}\n"
+                        "  - {id: a, shooter: {id: s2}, hose: {id: h2}}\n")
+                .find("used by another pair"),
+            std::string::npos);
+  EXPECT_NE(parse_error("pairs:\n  - {id: a, shooter: {id: s1}, hose: {id: h1}}\n"
+                        "  - {id: b, shooter: {id: h1}, hose: {id: h2}}\n")
+                .find("robot id 'h1'"),
+            std::string::npos);
+  EXPECT_NE(parse_error("pairs:\n  - {id: a, shooter: {}, hose: {id: h1}}\n").find("shooter.id"),
+            std::string::npos);
+  EXPECT_NE(parse_error("pairs:\n  - {id: a, shooter: {id: s1, colour: red}, hose: {id: h1}}\n")
+                .find("colour"),
+            std::string::npos);
+  EXPECT_NE(parse_error("fleet: {objective: fastest}\n").find("fleet.objective"),
+            std::string::npos);
+  EXPECT_NE(parse_error("fleet: {deviation_limit: 0}\n").find("deviation_limit"),
+            std::string::npos);
+}

@@ -358,3 +358,68 @@ TEST(MissionLedger, TruncatedAndCorruptFilesAreCleanErrors) {
   EXPECT_FALSE(ff::load_mission_ledger(temp_path("no_such_ledger"), &err));
   std::remove(path.c_str());
 }
+
+TEST(StateStoreV3, SeveralPairsWithRevisionsAndRequestsRoundTripBitForBit) {
+  const std::string path = temp_path("v3");
+  ff::PublishedPlan a = sample_plan();
+  a.pair_id = "alpha";
+  a.revision = 3;
+  a.revision_reason = "map update: the shooter's route blocked at (10.0, 20.0)\nsecond line";
+  a.has_request = true;
+  a.request.shooter_pose = {1.0 / 3.0, 2.5, -0.25};
+  a.request.hose_pose = {1.0, -2.0 / 7.0, 3.0};
+  a.request.target = {100.0, 50.0, 0.5};
+  a.request.water_source = {35.0, 10.0};
+  a.request.water_source_has_heading = true;
+  a.request.water_source_yaw = -1.0 / 3.0;
+  a.request.hose_length = 280.0;
+  a.request.gap_min = 9.0;
+  a.request.gap_max = 21.0;
+  a.request.shooter_speed = 1.25;
+  a.request.hose_speed = 0.75;
+  ff::PublishedPlan b = sample_plan();
+  b.mission_id = "second";
+  b.has_fire = false;
+  b.pair_id = "bravo";
+  b.revision = 1;
+  std::string err;
+  ASSERT_TRUE(ff::save_state(path, {a, b}, &err)) << err;
+  const auto q = ff::load_state(path, &err);
+  ASSERT_TRUE(q) << err;
+  ASSERT_EQ(q->size(), 2u);
+  const ff::PublishedPlan& qa = (*q)[0];
+  EXPECT_EQ(qa.pair_id, "alpha");
+  EXPECT_EQ(qa.revision, 3u);
+  EXPECT_EQ(qa.revision_reason,
+            "map update: the shooter's route blocked at (10.0, 20.0) second line");
+  EXPECT_TRUE(qa.has_request);
+  EXPECT_EQ(qa.request.mission_id, a.mission_id);
+  EXPECT_EQ(qa.request.shooter_pose.x, a.request.shooter_pose.x);
+  EXPECT_EQ(qa.request.hose_pose.y, a.request.hose_pose.y);
+  EXPECT_EQ(qa.request.target.yaw, a.request.target.yaw);
+  EXPECT_TRUE(qa.request.water_source_has_heading);
+  EXPECT_EQ(qa.request.water_source_yaw, a.request.water_source_yaw);
+  EXPECT_EQ(qa.request.hose_speed, 0.75);
+  ASSERT_TRUE(qa.request.fire);  // a fire mission's request gets its fire back
+  EXPECT_EQ(qa.request.fire->radius, a.fire.radius);
+  expect_same_path(qa.shooter, a.shooter);
+  expect_same_path(qa.laid_hose, a.laid_hose);
+  EXPECT_EQ((*q)[1].pair_id, "bravo");
+  EXPECT_EQ((*q)[1].mission_id, "second");
+  EXPECT_FALSE((*q)[1].has_request);
+  EXPECT_FALSE((*q)[1].request.fire);
+  // Truncated anywhere: refused with a reason.
+  const std::string text = read_all(path);
+  for (std::size_t cut = 0; cut + 1 < text.size(); cut += 97) {
+    write_all(path, text.substr(0, cut));
+    EXPECT_FALSE(ff::load_state(path, &err)) << "cut at " << cut;
+  }
+  // A version 2 file reads as one plan without a pair.
+  ASSERT_TRUE(ff::save_published_plan(path, sample_plan(), &err)) << err;
+  const auto v2 = ff::load_state(path, &err);
+  ASSERT_TRUE(v2) << err;
+  ASSERT_EQ(v2->size(), 1u);
+  EXPECT_EQ((*v2)[0].pair_id, "");
+  EXPECT_EQ((*v2)[0].mission_id, "fire drill 7");
+  std::remove(path.c_str());
+}

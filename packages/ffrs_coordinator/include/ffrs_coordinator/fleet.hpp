@@ -110,6 +110,7 @@ struct ActiveMission {
   std::uint32_t revision = 1;   ///< 1 for the first plan, +1 per published replan
   std::string revision_reason;  ///< why the current revision was planned
   double time_to_water = 0.0;   ///< [s] of the current revision
+  bool has_request = true;      ///< false: restored without its request, cannot be replanned
 };
 
 /// @brief The result of the is-the-path-still-valid check of one mission.
@@ -184,7 +185,7 @@ class FleetPlanner {
 
   /// @brief The outcome of an assignment.
   struct Assignment {
-    std::vector<int> pair_of;       ///< per request: pair index, -1 unassigned
+    std::vector<int> pair_of;        ///< per request: pair index, -1 unassigned
     std::vector<MissionPlan> plans;  ///< per request: the plan (planned, or why not)
     std::vector<std::string> why;    ///< per unassigned request: why
   };
@@ -202,10 +203,10 @@ class FleetPlanner {
   struct Replan {
     std::size_t pair = 0;
     std::string mission_id;
-    std::string reason;        ///< why it was invalidated (cause and what is blocked)
-    bool replanned = false;    ///< a new revision is active
-    bool unchanged = false;    ///< replanned to the same routes: nothing to publish
-    MissionPlan plan;          ///< the replan (planned or the rejection)
+    std::string reason;      ///< why it was invalidated (cause and what is blocked)
+    bool replanned = false;  ///< a new revision is active
+    bool unchanged = false;  ///< replanned to the same routes: nothing to publish
+    MissionPlan plan;        ///< the replan (planned or the rejection)
   };
   /**
    * @brief Checks every active mission from its robots' progress (`cause`: "map update",

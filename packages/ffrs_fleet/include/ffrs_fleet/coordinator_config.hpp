@@ -6,13 +6,25 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "ffrs_coordinator/fleet.hpp"
 #include "ffrs_coordinator/mission.hpp"
 #include "ffrs_dds/convert.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_interfaces/topics.hpp"
 
 namespace ffrs::fleet {
+
+/// @brief One robot pair and its topics (names without "rt/").
+struct PairConfig {
+  coordinator::PairSpec spec;  ///< ids and vehicle models
+  struct Topics {
+    std::string shooter_pose, hose_pose;  ///< geometry_msgs/PoseStamped (in)
+    std::string shooter_plan, hose_plan, rollback_plan, laid_hose;  ///< nav_msgs/Path (out)
+    std::string schedule;                                           ///< ffrs_msgs/Schedule (out)
+  } topics;
+};
 
 /// @brief Configuration of the coordinator (YAML: config/coordinator.yaml).
 struct CoordinatorConfig {
@@ -45,6 +57,15 @@ struct CoordinatorConfig {
   /// Mission ids remembered (their last state, whether planned), oldest forgotten first. Key
   /// `mission_retention`.
   int mission_retention = 1000;
+  /// The robot pairs. Key `pairs`: a list of {id, shooter: {id, robot keys}, hose: {id, robot
+  /// keys}}, topics `<shooter id>/pose`, `<shooter id>/plan`, `<hose id>/pose`, `<hose id>/plan`,
+  /// `<hose id>/rollback_plan`, `<hose id>/laid_hose`, `<pair id>/schedule`. Without the key:
+  /// one pair "pair1" of the robots `shooter:` and `hose:` on the topics of `topics:`.
+  std::vector<PairConfig> pairs;
+  bool pairs_listed = false;       ///< `pairs` was given (a later parse keeps the list)
+  coordinator::FleetParams fleet;  ///< key `fleet`: obstacles between pairs, deviation limit
+  /// [s] key `fleet.progress_period`: least time between two progress statuses of a mission.
+  double progress_period = 1.0;
 };
 
 /**

@@ -33,6 +33,24 @@
  * `<state_file>.missions`, written before each status. A mission that was accepted or being
  * planned when the process died is answered after the restart: rejected, "lost: ...", so that
  * every mission ends with a final status; it may be sent again.
+ *
+ * Fleet: the configuration lists the robot pairs (CoordinatorConfig::pairs, each robot's pose
+ * and plan topics named by its id). A mission may name a pair (Mission.pair_id); one that
+ * names a busy pair supersedes that pair's mission. Missions without a pair that arrive
+ * together are assigned jointly to the free pairs (coordinator::FleetPlanner::assign: least
+ * total, or worst, time until water flows); a mission that gets no pair is rejected with the
+ * reason. With a single pair a new mission supersedes the current one, as it always did. Laid
+ * hoses (and parked shooters) of the other pairs are obstacles of every plan.
+ *
+ * Replanning: a map update, a changed zone set, a new mission (its hose) or a robot farther
+ * than fleet.deviation_limit from its route makes the coordinator re-check every active
+ * mission from its robots' progress and replan only the invalidated ones; a new revision is
+ * published (routes, schedule with the revision, status with the revision and its reason), an
+ * unchanged one is not. A mission that cannot be replanned is rejected ("no replan: ...").
+ * Progress statuses (distance along and deviation of both robots) follow the robots' poses, at
+ * most one per fleet.progress_period per mission. The state file (version 3) keeps every pair's
+ * plan, revision and request, so that a restarted coordinator publishes the same plans and
+ * replans them when the world has changed.
  */
 #pragma once
 
@@ -44,6 +62,7 @@
 #include <string>
 #include <vector>
 
+#include "ffrs_coordinator/fleet.hpp"
 #include "ffrs_coordinator/mission_planner.hpp"
 #include "ffrs_dds/dds.hpp"
 #include "ffrs_fleet/coordinator_config.hpp"
@@ -62,46 +81,61 @@ class CoordinatorNode {
   dds_entity_t guard() const { return guard_; }
 
  private:
+  /// DDS entities and published state of one pair.
+  struct PairIo {
+    dds_entity_t shooter_pose_r = 0, hose_pose_r = 0;
+    dds_entity_t schedule_w = 0, shooter_plan_w = 0, hose_plan_w = 0, rollback_w = 0, laid_w = 0;
+    std::optional<PublishedPlan> published;  ///< the plan set on the writers now
+    std::string current_mission;             ///< "": the pair is free
+    std::chrono::steady_clock::time_point last_progress{};
+    double shown_s_shooter = 0, shown_s_hose = 0, shown_dev = 0;  ///< of the last progress status
+  };
+
   void take_inputs();
-  /// Applies a received hazard-zone set (rebuilding the planner), or refuses it with the reason.
-  void take_zones(const ffrs_msgs_msg_dds__HazardZones_& msg);
-  /// Logs when the plan on the writers enters one of the current zones.
-  void check_published_against_zones() const;
-  /// Answers a validated (or invalid) mission: rejected, already planned, or planned now.
-  void handle_mission(const MissionIntake& mission);
-  /// Plans a complete request (robot poses filled in) and publishes the plan set and status.
-  void plan_and_publish(const coordinator::MissionRequest& request);
+  /// Applies a received hazard-zone set, or refuses it with the reason; true when applied.
+  bool take_zones(const ffrs_msgs_msg_dds__HazardZones_& msg);
+  /// Answers a batch of received missions: rejected, already planned, or assigned and planned.
+  void handle_missions(std::vector<MissionIntake> missions);
+  /// Publishes a planned (or restored) plan set of a pair and makes it active.
+  void publish_for_pair(std::size_t pair, const coordinator::MissionPlan& plan,
+                        const coordinator::ActiveMission& active);
+  /// Supersedes the pair's current mission (state first) with `reason`.
+  void supersede(std::size_t pair, const std::string& reason);
+  /// Publishes the outcome of a re-check (new revisions, failures).
+  void apply_replans(const std::vector<coordinator::FleetPlanner::Replan>& replans);
+  void publish_progress();
   void publish_status(const std::string& id, coordinator::MissionState state,
-                      const std::string& reason, const PublishedPlan* plan = nullptr);
+                      const std::string& reason, const PublishedPlan* plan = nullptr,
+                      int pair = -1);
   /// Writes the plan set; "" when every write succeeded, else the first failed one and why.
-  std::string publish_plan(const PublishedPlan& plan);
+  std::string publish_plan(const PairIo& io, const PublishedPlan& plan);
   void save_state();
   void restore_state();
-  /// Remembers the state of a mission id (and saves the ledger when there is a state file).
   void remember(const std::string& id, coordinator::MissionState state, const std::string& reason);
   std::string ledger_file() const { return cfg_.state_file + ".missions"; }
   bool newer_mission_waiting();
-  bool ready() const { return map_ && planner_ && shooter_pose_ && hose_pose_; }
+  bool ready() const;
+  /// What a held mission still waits for ("" when ready).
+  std::string waiting_for() const;
   /// Wait until the held mission expires [ns]; DDS_INFINITY when none is held.
   dds_duration_t held_wait() const;
+  /// Index of the pair whose current mission is `id`, -1 when none.
+  int pair_of_mission(const std::string& id) const;
 
   CoordinatorConfig cfg_;
   dds::Participant participant_;
-  dds_entity_t mission_r_, map_r_, shooter_pose_r_, hose_pose_r_, zones_r_;
-  dds_entity_t status_w_, schedule_w_, shooter_plan_w_, hose_plan_w_, rollback_w_, laid_w_;
+  dds_entity_t mission_r_, map_r_, zones_r_;
+  dds_entity_t status_w_;
   dds_entity_t waitset_, guard_;
-  std::shared_ptr<const MapContext> map_;
-  std::unique_ptr<coordinator::MissionPlanner> planner_;
-  std::vector<Zone> zones_;  ///< headquarters' hazard zones, blocked for every mission
-  std::optional<Pose2D> shooter_pose_, hose_pose_;
-  std::string current_mission_;
-  std::optional<PublishedPlan> published_;  ///< the plan set on the writers now
-  /// A valid mission that arrived before the map or the poses.
+  std::vector<PairIo> io_;
+  coordinator::FleetPlanner fleet_;
+  bool zones_refused_ = false;  ///< the last map refused the zone set
+  /// Valid missions that arrived before the map or the poses.
   struct HeldMission {
     MissionIntake mission;
     std::chrono::steady_clock::time_point received;
   };
-  std::optional<HeldMission> held_;
+  std::vector<HeldMission> held_;
   std::map<std::string, MissionRecord> ledger_;
   std::deque<std::string> ledger_order_;  ///< ids, oldest first
 };

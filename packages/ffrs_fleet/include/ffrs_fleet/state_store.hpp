@@ -21,6 +21,20 @@
  * end
  * @endcode
  * Version 1 files (without the lines from time_to_water on) are read as plans without a fire.
+ *
+ * The coordinator's state file of several pairs (save_state / load_state) is version 3:
+ * @code
+ * ffrs_coordinator_state 3
+ * plans N
+ * (N times:) pair PAIR_ID
+ *            revision R
+ *            revision_reason N   (then a line of N bytes)
+ *            request 0|1 SHOOTER_X Y YAW HOSE_X Y YAW TARGET_X Y YAW SOURCE_X Y HAS_YAW YAW
+ *                    HOSE_LENGTH GAP_MIN GAP_MAX SHOOTER_SPEED HOSE_SPEED
+ *            (then the lines of a version 2 plan from "mission" to "end")
+ * end
+ * @endcode
+ * load_state reads version 1 and 2 files too, as one plan of the first pair.
  */
 #pragma once
 
@@ -65,6 +79,12 @@ struct PublishedPlan {
   Pose2D shooting_pose{};  ///< [m, rad] the chosen pose (= the shooter route's end)
   std::string summary;     ///< FireReport::summary: why this pose (one line)
   std::vector<PublishedCandidate> candidates;
+  // Fleet (state file version 3).
+  std::string pair_id;                  ///< the pair the plan is for ("": a version 1/2 file)
+  std::uint32_t revision = 1;           ///< plan revision (1: the first plan)
+  std::string revision_reason;          ///< why this revision was planned (one line)
+  bool has_request = false;             ///< `request` holds what the plan was made from
+  coordinator::MissionRequest request;  ///< for replanning after a restart (fire from `fire`)
 };
 
 /// @brief The plan set of a planned mission, stamped `sec`/`nanosec`; for a rejected one only
@@ -80,6 +100,13 @@ bool save_published_plan(const std::string& path, const PublishedPlan& plan, std
 /// @brief Reads a file written by save_published_plan; std::nullopt with a reason naming the
 /// file and the first bad item when it is missing, malformed or truncated.
 std::optional<PublishedPlan> load_published_plan(const std::string& path, std::string* error);
+
+/// @brief Writes the plans of every pair (version 3) to `path` atomically.
+bool save_state(const std::string& path, const std::vector<PublishedPlan>& plans,
+                std::string* error);
+
+/// @brief Reads a file of save_state, or of save_published_plan (one plan, pair_id "").
+std::optional<std::vector<PublishedPlan>> load_state(const std::string& path, std::string* error);
 
 /// @brief The coordinator's memory of one mission id: its last state and whether it was ever
 /// planned (a planned id is never planned again).

@@ -19,9 +19,12 @@ add_executable(ffrs_coordinator src/ffrs_coordinator.cpp)
 target_link_libraries(ffrs_coordinator PRIVATE ffrs_fleet)
 add_executable(ffrs_mission src/ffrs_mission.cpp src/mission_report.cpp)
 target_link_libraries(ffrs_mission PRIVATE ffrs_dds::ffrs_dds ffrs_io::ffrs_io CLI11::CLI11)
-ffrs_warnings(ffrs_fleet ffrs_coordinator ffrs_mission)
-set_target_properties(ffrs_coordinator ffrs_mission PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
-install(TARGETS ffrs_coordinator ffrs_mission RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(ffrs_scenario src/ffrs_scenario.cpp src/mission_report.cpp)
+target_link_libraries(ffrs_scenario PRIVATE ffrs_dds::ffrs_dds ffrs_io::ffrs_io CLI11::CLI11)
+ffrs_warnings(ffrs_fleet ffrs_coordinator ffrs_mission ffrs_scenario)
+set_target_properties(ffrs_coordinator ffrs_mission ffrs_scenario PROPERTIES
+  INSTALL_RPATH_USE_LINK_PATH ON)
+install(TARGETS ffrs_coordinator ffrs_mission ffrs_scenario RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # ---- tests
 include(CTest)

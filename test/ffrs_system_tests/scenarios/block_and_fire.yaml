@@ -1,0 +1,20 @@
+# Two fires at once on the default map, three pairs in the staging yard. At t = 10 s debris
+# blocks the road 25 m ahead of the shooter sent to the tank farm fire (a map update); at
+# t = 30 s a third fire breaks out and takes the remaining pair. Scenario time stands still
+# while a mission waits for its plan (pause_while_planning, the default).
+map: ../../../config/maps/petrochem.yaml
+speed_up: 10          # scenario seconds per real second
+dt: 0.5               # [s] between pose updates (scenario time)
+duration: 80          # [s] scenario time
+pairs:
+  - {id: pair1, shooter: shooter1, hose: hose1, shooter_pose: [20, 10, 90], hose_pose: [20, 4, 90], speed: 1.0}
+  - {id: pair2, shooter: shooter2, hose: hose2, shooter_pose: [110, 10, 90], hose_pose: [110, 4, 90], speed: 1.0}
+  - {id: pair3, shooter: shooter3, hose: hose3, shooter_pose: [200, 10, 90], hose_pose: [200, 4, 90], speed: 1.0}
+events:
+  - {t: 0, mission: {id: tankfarm, fire: [174, 94, 8], wind: [90, 3], source: [35, 10]}}
+  - {t: 0, mission: {id: west, fire: [31, 64, 4], source: [10, 30]}}
+  - {t: 10, block: {id: debris, on_route_of: tankfarm, ahead: 25, size: 4}}
+  - {t: 30, mission: {id: east, fire: [240, 80, 5], source: [260, 12]}}
+expect:
+  planned: 3          # every fire has a pair and a valid plan at the end
+  replans: 1          # at least the blocked route was replanned

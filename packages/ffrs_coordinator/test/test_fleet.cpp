@@ -227,3 +227,30 @@ TEST_F(FleetPlant, RobotLeavingItsRouteIsDetectedOnce) {
   EXPECT_TRUE(fleet->set_pose(0, true, {on.x + 4.0, on.y, on.yaw}));
   EXPECT_FALSE(fleet->set_pose(0, true, {on.x + 4.5, on.y, on.yaw}));  // reported once
 }
+
+TEST_F(FleetPlant, MissionThatMustCrossAnotherPairsHoseIsRejectedNamingIt) {
+  // Pair 1's hose lies right across the plant south of the tank farms (y = 30 m, from wall to
+  // wall): pair 2 in the staging yard cannot go north without crossing it.
+  fc::ActiveMission wall;
+  wall.mission_id = "wall";
+  for (double x = 1.5; x <= 298.5; x += 0.5) wall.laid_hose.push_back({x, 30.0, 0.0});
+  wall.shooter = {{150.0, 34.0, 0.0}, {150.5, 34.0, 0.0}};  // parked north of its hose
+  fleet->set_active(0, wall);
+  fc::MissionRequest rq = target_mission("north", {140.0, 80.0, deg(90)}, {120.0, 12.0});
+  rq.shooter_pose = {110.0, 10.0, deg(90)};
+  rq.hose_pose = {110.0, 4.0, deg(90)};
+  const fc::MissionPlan plan = fleet->plan(1, rq);
+  EXPECT_EQ(plan.state, fc::MissionState::kRejected);
+  EXPECT_EQ(plan.rejection, fc::Rejection::kBlockedByHose) << plan.reason;
+  EXPECT_NE(plan.reason.find("pair pair1 (mission wall)"), std::string::npos) << plan.reason;
+  // The same mission south of the hose plans (the hose blocks only what crosses it).
+  rq.target = {150.0, 18.0, 0.0};
+  rq.water_source = {120.0, 12.0};
+  const fc::MissionPlan south = fleet->plan(1, rq);
+  EXPECT_EQ(south.state, fc::MissionState::kPlanned) << south.reason;
+  // Pair 1 itself is not blocked by its own hose: its hose robot lays it.
+  const auto blocked0 = fleet->blocked_map(0);
+  EXPECT_FALSE(blocked0->grid.blocked(blocked0->grid.cell_x(100.0), blocked0->grid.cell_y(30.0)));
+  const auto blocked1 = fleet->blocked_map(1);
+  EXPECT_TRUE(blocked1->grid.blocked(blocked1->grid.cell_x(100.0), blocked1->grid.cell_y(30.0)));
+}

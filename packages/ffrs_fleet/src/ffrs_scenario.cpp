@@ -8,9 +8,9 @@
 // update each, one at a time) and measures the time until the new plan arrives.
 // Format of the scenario file: docs/fleet.md.
 
-#include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -164,14 +164,15 @@ bool load_scenario(const std::string& file, Scenario* s, std::string* err) {
           ev.kind = Event::kBlock;
           ev.block_id = b["id"] ? b["id"].as<std::string>() : "block";
           if (const YAML::Node r = b["rect"]) {
-            ev.rect = Rect{r[0].as<double>(), r[1].as<double>(), r[2].as<double>(),
-                           r[3].as<double>()};
+            ev.rect =
+                Rect{r[0].as<double>(), r[1].as<double>(), r[2].as<double>(), r[3].as<double>()};
           } else if (b["on_route_of"]) {
             ev.on_route = b["on_route_of"].as<std::string>();
             if (b["ahead"]) ev.ahead = b["ahead"].as<double>();
             if (b["size"]) ev.size = b["size"].as<double>();
           } else {
-            return fail(err, "block " + ev.block_id + ": give rect [x0, y0, x1, y1] or on_route_of");
+            return fail(err,
+                        "block " + ev.block_id + ": give rect [x0, y0, x1, y1] or on_route_of");
           }
         } else if (const YAML::Node c = e["clear"]) {
           ev.kind = Event::kClear;
@@ -243,8 +244,8 @@ GridMap with_rects(const GridMap& base, const std::map<std::string, Rect>& rects
   std::vector<std::uint8_t> cells = base.cells();
   for (const auto& [id, r] : rects) {
     (void)id;
-    for (int j = std::max(0, base.cell_y(r.y0)); j <= std::min(base.height() - 1, base.cell_y(r.y1));
-         ++j)
+    for (int j = std::max(0, base.cell_y(r.y0));
+         j <= std::min(base.height() - 1, base.cell_y(r.y1)); ++j)
       for (int i = std::max(0, base.cell_x(r.x0));
            i <= std::min(base.width() - 1, base.cell_x(r.x1)); ++i)
         cells[base.index(i, j)] = 1;
@@ -283,7 +284,7 @@ struct PairRun {
   PairSpec spec;
   dds_entity_t shooter_pose_w = 0, hose_pose_w = 0;
   dds_entity_t path_r[4] = {0, 0, 0, 0};
-  PlanSet incoming;               ///< the set being received
+  PlanSet incoming;                ///< the set being received
   std::optional<PlanSet> current;  ///< the last complete set
   int sets = 0;                    ///< complete plan sets received
   std::uint32_t revision = 0;      ///< of the last planned status
@@ -358,9 +359,9 @@ int main(int argc, char** argv) {
     for (const PairSpec& ps : sc.pairs) {
       PairRun r;
       r.spec = ps;
-      r.shooter_pose_w = p.writer(&geometry_msgs_msg_dds__PoseStamped__desc,
-                                  ros_topic(prefix, ps.shooter_id + "/pose"),
-                                  topics::kShooterPose.profile);
+      r.shooter_pose_w =
+          p.writer(&geometry_msgs_msg_dds__PoseStamped__desc,
+                   ros_topic(prefix, ps.shooter_id + "/pose"), topics::kShooterPose.profile);
       r.hose_pose_w = p.writer(&geometry_msgs_msg_dds__PoseStamped__desc,
                                ros_topic(prefix, ps.hose_id + "/pose"), topics::kHosePose.profile);
       const std::string names[4] = {ps.shooter_id + "/plan", ps.hose_id + "/plan",
@@ -470,15 +471,16 @@ int main(int argc, char** argv) {
         const bool vehicle = q < 3;
         const auto c =
             ffrs::fleet::check_route(set.routes[q], grid, vehicle ? &sc.footprint : nullptr);
-        if (c.collisions > 0) bad += std::string(" ") + kRouteNames[q] + ": " +
-                                     std::to_string(c.collisions) + " collisions;";
+        if (c.collisions > 0)
+          bad += std::string(" ") + kRouteNames[q] + ": " + std::to_string(c.collisions) +
+                 " collisions;";
         if (c.max_kappa > sc.kappa_max + 1e-9)
           bad += std::string(" ") + kRouteNames[q] + ": curvature " + std::to_string(c.max_kappa) +
                  " 1/m;";
         if (vehicle && c.reverse) bad += std::string(" ") + kRouteNames[q] + ": reverse motion;";
         if (vehicle && c.max_spacing > 1.0 + 1e-9)
-          bad += std::string(" ") + kRouteNames[q] + ": spacing " +
-                 std::to_string(c.max_spacing) + " m;";
+          bad += std::string(" ") + kRouteNames[q] + ": spacing " + std::to_string(c.max_spacing) +
+                 " m;";
       }
       // No robot route of this pair across another pair's laid hose.
       for (std::size_t o = 0; o < pairs.size(); ++o) {
@@ -489,13 +491,13 @@ int main(int argc, char** argv) {
           for (const Pose2D& pose : set.routes[q])
             for (const Pose2D& h : hose)
               least = std::min(least, footprint_distance(sc.footprint, pose, {h.x, h.y}));
-        if (least <= 0.0)
-          bad += " crosses the laid hose of pair " + pairs[o].spec.id + ";";
+        if (least <= 0.0) bad += " crosses the laid hose of pair " + pairs[o].spec.id + ";";
       }
       std::printf("plan set %d of pair %s (mission %s, revision %u): %s\n", r.sets,
                   r.spec.id.c_str(), r.mission.c_str(), r.revision,
                   bad.empty() ? "checks passed" : ("FAILED:" + bad).c_str());
-      if (!bad.empty()) problem("pair " + r.spec.id + " revision " + std::to_string(r.revision) + bad);
+      if (!bad.empty())
+        problem("pair " + r.spec.id + " revision " + std::to_string(r.revision) + bad);
       if (no_pictures) return;
       ffrs::io::PlotInput in;
       in.title = "pair " + r.spec.id + ", mission " + r.mission + ", revision " +
@@ -509,16 +511,17 @@ int main(int argc, char** argv) {
         const bool me = o == k;
         for (int q = 0; q < 4; ++q) {
           if (pairs[o].current->routes[q].size() < 2) continue;
-          in.paths.push_back({(me ? "pair " + pairs[o].spec.id + " " : std::string("other pairs' ")) +
-                                  kRouteNames[q],
-                              me ? kColors[q] : (q == 3 ? "#e7969c" : "#bbbbbb"),
-                              pairs[o].current->routes[q], me && q == 0, 10.0});
+          in.paths.push_back(
+              {(me ? "pair " + pairs[o].spec.id + " " : std::string("other pairs' ")) +
+                   kRouteNames[q],
+               me ? kColors[q] : (q == 3 ? "#e7969c" : "#bbbbbb"), pairs[o].current->routes[q],
+               me && q == 0, 10.0});
         }
       }
       for (const auto& [id, m] : seen)
         if (m.has_fire)
-          in.circles.push_back({m.fire, std::max(m.fire_r, 0.5), "#b22222", "#ff4500", 0.8, false,
-                                1.5, "fire"});
+          in.circles.push_back(
+              {m.fire, std::max(m.fire_r, 0.5), "#b22222", "#ff4500", 0.8, false, 1.5, "fire"});
       for (const auto& [id, b] : blocks) {
         const Point2 c[4] = {{b.x0, b.y0}, {b.x1, b.y0}, {b.x1, b.y1}, {b.x0, b.y1}};
         for (int q = 0; q < 4; ++q)
@@ -527,9 +530,8 @@ int main(int argc, char** argv) {
       in.start = r.shooter.pose;
       in.start_label = "shooter now";
       if (!set.routes[0].empty()) in.goal = set.routes[0].back();
-      const std::string pic =
-          out + "/" + r.spec.id + "_rev" + std::to_string(r.revision) + "_" +
-          std::to_string(r.sets) + ".svg";
+      const std::string pic = out + "/" + r.spec.id + "_rev" + std::to_string(r.revision) + "_" +
+                              std::to_string(r.sets) + ".svg";
       std::string e;
       if (ffrs::io::write_plan_svg(pic, *grid, in, &e))
         ++pictures;
@@ -752,15 +754,37 @@ int main(int argc, char** argv) {
           break;
         }
         PairRun& r = pairs[active[static_cast<std::size_t>(i) % active.size()]];
-        const double rest = r.shooter.s_at.back() - r.shooter.s;
-        if (rest < 30.0) {
+        // On the robot route with more of it ahead (the hose robot's includes the rollback).
+        const double rest_s = r.shooter.s_at.back() - r.shooter.s;
+        const double rest_h = r.hose.s_at.empty() ? 0.0 : r.hose.s_at.back() - r.hose.s;
+        const Robot& rb = rest_s >= rest_h ? r.shooter : r.hose;
+        const double rest = std::max(rest_s, rest_h);
+        if (rest < 16.0) {
           ++bench_missed;
           std::printf("bench %d: pair %s has %.1f m of route left, skipped\n", i + 1,
                       r.spec.id.c_str(), rest);
           continue;
         }
-        const double ahead = 10.0 + std::fmod(7.0 * i, std::max(1.0, rest - 25.0));
-        const Pose2D c = at_s(r.shooter.route, r.shooter.s_at, r.shooter.s + ahead);
+        // Ahead of the robot, at least 10 m from every robot (a block on a robot is no road
+        // block: nothing could be replanned).
+        double ahead = 6.0 + std::fmod(7.0 * i, rest - 12.0);
+        Pose2D c = at_s(rb.route, rb.s_at, rb.s + ahead);
+        auto near_robot = [&](const Pose2D& q) {
+          for (const PairRun& o : pairs)
+            for (const Robot* x : {&o.shooter, &o.hose})
+              if (std::hypot(x->pose.x - q.x, x->pose.y - q.y) < 10.0) return true;
+          return false;
+        };
+        while (near_robot(c) && ahead + 3.0 < rest - 4.0) {
+          ahead += 3.0;
+          c = at_s(rb.route, rb.s_at, rb.s + ahead);
+        }
+        if (near_robot(c)) {
+          ++bench_missed;
+          std::printf("bench %d: pair %s: no point of its route ahead away from the robots\n",
+                      i + 1, r.spec.id.c_str());
+          continue;
+        }
         blocks["bench"] = {c.x - 1.5, c.y - 1.5, c.x + 1.5, c.y + 1.5};
         publish_map();
         start_pending();
@@ -776,12 +800,11 @@ int main(int argc, char** argv) {
           take_all();
           std::this_thread::sleep_for(std::chrono::milliseconds(2));
         }
-        std::printf("bench %d: pair %s blocked %.1f m ahead: %s\n", i + 1, r.spec.id.c_str(),
-                    ahead,
-                    pending->done ? ("new plan after " + std::to_string(pending->latency * 1000) +
-                                     " ms")
-                                        .c_str()
-                                  : "no new plan");
+        std::printf(
+            "bench %d: pair %s blocked %.1f m ahead: %s\n", i + 1, r.spec.id.c_str(), ahead,
+            pending->done
+                ? ("new plan after " + std::to_string(pending->latency * 1000) + " ms").c_str()
+                : "no new plan");
         finish_pending("bench");
         blocks.erase("bench");
         publish_map();
@@ -839,8 +862,8 @@ int main(int argc, char** argv) {
       std::printf("final plan of pair %s: mission %s, revision %u (%s)\n", r.spec.id.c_str(),
                   r.mission.c_str(), r.revision, dir.c_str());
     }
-    std::printf("plan sets received: %d (%d replans), all checked; pictures: %d in %s\n",
-                plan_sets, replans, pictures, out.c_str());
+    std::printf("plan sets received: %d (%d replans), all checked; pictures: %d in %s\n", plan_sets,
+                replans, pictures, out.c_str());
     std::printf("blocks in the scenario: new plan of the affected pair after %s\n",
                 scenario_latencies.empty()
                     ? "- (none measured)"

@@ -182,3 +182,26 @@ TEST(MissionIntake, BadFiresAreRejectedWithTheReason) {
   EXPECT_FALSE(in.request);
   EXPECT_NE(in.reason.find("wind speed"), std::string::npos) << in.reason;
 }
+
+TEST(MissionIntake, PairIdIsKeptAndBadOnesRejected) {
+  std::string id = "m1", pair = "pair2";
+  ffrs_msgs_msg_dds__Mission_ m = mission(&id);
+  m.pair_id = pair.data();
+  auto in = ff::mission_request_from_msg(m, "map");
+  ASSERT_TRUE(in.request) << in.reason;
+  EXPECT_EQ(in.pair_id, "pair2");
+  m.pair_id = nullptr;  // absent: the coordinator assigns a pair
+  in = ff::mission_request_from_msg(m, "map");
+  ASSERT_TRUE(in.request) << in.reason;
+  EXPECT_EQ(in.pair_id, "");
+  std::string long_pair(65, 'p');
+  m.pair_id = long_pair.data();
+  in = ff::mission_request_from_msg(m, "map");
+  EXPECT_FALSE(in.request);
+  EXPECT_NE(in.reason.find("pair_id is 65 bytes"), std::string::npos) << in.reason;
+  std::string two_lines = "a\nb";
+  m.pair_id = two_lines.data();
+  in = ff::mission_request_from_msg(m, "map");
+  EXPECT_FALSE(in.request);
+  EXPECT_NE(in.reason.find("line breaks"), std::string::npos) << in.reason;
+}

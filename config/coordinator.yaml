@@ -35,6 +35,17 @@ mission:
   schedule_dt: 0.1               # [s]
   mission_time_budget: 5.0       # [s]
   rollback_time_budget: 0.5      # [s] per rollback plan
+# The fleet: robot pairs and how they keep out of each other's way (docs/fleet.md). Without
+# `pairs` the coordinator has one pair, `pair1`, of the robots above on the topics above.
+# pairs:
+#   - {id: pair1, shooter: {id: shooter1}, hose: {id: hose1}}   # topics shooter1/pose, hose1/plan, ...
+#   - {id: pair2, shooter: {id: shooter2, profile: profiles/water_shooter.yaml}, hose: {id: hose2}}
+fleet:
+  hose_keepout: 0.3              # [m] band around another pair's laid hose that no route enters
+  parked_inflation: 0.3          # [m] around another pair's shooter at its shooting pose
+  deviation_limit: 2.0           # [m] a robot farther from its route has left it: replanned
+  objective: total               # several missions at once: least total (or worst) time to water
+  progress_period: 1.0           # [s] least time between two progress statuses of a mission
 # Fire missions: headquarters names a fire (position, radius, heat release rate, wind) and the
 # coordinator chooses the shooting pose (packages/ffrs_coordinator/include/ffrs_coordinator/fire.hpp).
 fire:

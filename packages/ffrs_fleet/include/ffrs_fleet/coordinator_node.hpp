@@ -20,10 +20,11 @@
  * again: the current one is answered with the published plan, an older one "superseded".
  *
  * Hazard zones: headquarters' set on topics.hazard_zones (ffrs_msgs/HazardZones, transient
- * local) replaces the previous one; on a valid set the MissionPlanner is rebuilt with it, so the
- * next mission keeps every route and the laid hose out of the zones (the plan already published
- * stands; the log says when it enters a new zone). A set that is refused (frame, geometry,
- * limits) is logged with the reason and the previous set is kept.
+ * local) replaces the previous one; on a valid set every pair's planner is rebuilt with it, so
+ * that the next mission keeps every route and the laid hose out of the zones, and the active
+ * missions are re-checked (replanning below; the log says which published plan enters a new
+ * zone). A set that is refused (frame, geometry, limits) is logged with the reason and the
+ * previous set is kept.
  *
  * Fire missions: every status carries the fire; the final one the zone radii, the chosen
  * shooting pose, the time until water flows and the candidates with their verdicts; the reason

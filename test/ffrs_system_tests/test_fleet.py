@@ -7,7 +7,8 @@ the time, curvature, spacing, reverse motion, other pairs' laid hoses) and exits
 all pass and the expectations of the scenario hold. Then the coordinator is killed (SIGKILL)
 and started again on its state file: every pair's mission, revision and routes come back; the
 same missions sent again are answered from the published plans, bit for bit the routes the
-scenario received last, and nothing is planned again."""
+scenario received last, and nothing is planned again. The scenario also moves a shooter off its
+route: its mission is replanned from where the shooter is."""
 import argparse
 import csv
 import os
@@ -84,8 +85,11 @@ def main():
               "no unaffected pair got a new plan after the block")
         check(re.search(r"\[tankfarm\] planned: replanned, revision 2: map update", open(log1).read())
               is not None, "the coordinator logged the replan of the blocked mission")
+        check(re.search(r"\[west\] planned: replanned, revision 2: robot shooter1 left its route",
+                        open(log1).read()) is not None,
+              "the coordinator replanned the mission whose shooter left its route")
         svgs = [f for f in os.listdir(out) if f.endswith(".svg")]
-        check(len(svgs) >= 4, f"a picture per plan revision ({len(svgs)} SVG files)")
+        check(len(svgs) >= 5, f"a picture per plan revision ({len(svgs)} SVG files)")
         # Restart on the state file.
         c1.send_signal(signal.SIGKILL)
         c1.wait(10)

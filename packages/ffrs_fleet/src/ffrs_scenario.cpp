@@ -62,13 +62,15 @@ struct MissionSpec {
 
 struct Event {
   double t = 0;  ///< [s] scenario time
-  enum Kind { kMission, kBlock, kClear } kind = kMission;
+  enum Kind { kMission, kBlock, kClear, kDetour } kind = kMission;
   MissionSpec mission;
   std::string block_id;
   std::optional<Rect> rect;  ///< a fixed block
   std::string on_route;      ///< or: a square on this pair's shooter route ...
   double ahead = 20.0;       ///< [m] ahead of the shooter
   double size = 4.0;         ///< [m] side of the square
+  std::string robot;         ///< detour: this robot is moved sideways ...
+  double offset = 5.0;       ///< [m] ... by this much (left of its heading; negative: right)
 };
 
 struct PairSpec {
@@ -174,11 +176,16 @@ bool load_scenario(const std::string& file, Scenario* s, std::string* err) {
             return fail(err,
                         "block " + ev.block_id + ": give rect [x0, y0, x1, y1] or on_route_of");
           }
+        } else if (const YAML::Node d = e["detour"]) {
+          ev.kind = Event::kDetour;
+          ev.robot = d["robot"].as<std::string>();
+          if (d["offset"]) ev.offset = d["offset"].as<double>();
         } else if (const YAML::Node c = e["clear"]) {
           ev.kind = Event::kClear;
           ev.block_id = c.as<std::string>();
         } else {
-          return fail(err, "event at t " + std::to_string(ev.t) + ": mission, block or clear");
+          return fail(err,
+                      "event at t " + std::to_string(ev.t) + ": mission, block, clear or detour");
         }
         s->events.push_back(std::move(ev));
       }
@@ -684,6 +691,24 @@ int main(int argc, char** argv) {
           finish_pending("before the next mission");
           send_mission(ev.mission);
           sent.push_back(ev.mission.id);
+        } else if (ev.kind == Event::kDetour) {
+          // The robot leaves its route sideways; it goes on along the next plan it receives.
+          finish_pending("before the detour");
+          bool found = false;
+          for (PairRun& r : pairs)
+            for (Robot* rb : {&r.shooter, &r.hose})
+              if ((rb == &r.shooter ? r.spec.shooter_id : r.spec.hose_id) == ev.robot) {
+                found = true;
+                rb->pose.x -= ev.offset * std::sin(rb->pose.yaw);
+                rb->pose.y += ev.offset * std::cos(rb->pose.yaw);
+                rb->route.clear();  // stands until a new plan arrives
+                rb->s_at.clear();
+                rb->s = 0;
+                std::printf("t %.1f s: %s leaves its route by %.1f m\n", t, ev.robot.c_str(),
+                            ev.offset);
+              }
+          if (!found) problem("detour: no robot " + ev.robot);
+          publish_poses();
         } else if (ev.kind == Event::kClear) {
           finish_pending("before the clearing");
           blocks.erase(ev.block_id);

@@ -1,6 +1,7 @@
 # Two fires at once on the default map, three pairs in the staging yard. At t = 10 s debris
 # blocks the road 25 m ahead of the shooter sent to the tank farm fire (a map update); at
-# t = 30 s a third fire breaks out and takes the remaining pair. Scenario time stands still
+# t = 20 s the shooter of pair1 leaves its route (5 m to the left); at t = 30 s a third fire
+# breaks out and takes the remaining pair. Scenario time stands still
 # while a mission waits for its plan (pause_while_planning, the default).
 map: ../../../config/maps/petrochem.yaml
 speed_up: 10          # scenario seconds per real second
@@ -14,7 +15,8 @@ events:
   - {t: 0, mission: {id: tankfarm, fire: [174, 94, 8], wind: [90, 3], source: [35, 10]}}
   - {t: 0, mission: {id: west, fire: [31, 64, 4], source: [10, 30]}}
   - {t: 10, block: {id: debris, on_route_of: tankfarm, ahead: 25, size: 4}}
+  - {t: 20, detour: {robot: shooter1, offset: 5}}
   - {t: 30, mission: {id: east, fire: [240, 80, 5], source: [260, 12]}}
 expect:
   planned: 3          # every fire has a pair and a valid plan at the end
-  replans: 1          # at least the blocked route was replanned
+  replans: 2          # the blocked route and the robot off its route were replanned

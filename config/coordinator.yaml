@@ -46,6 +46,7 @@ fleet:
   deviation_limit: 2.0           # [m] a robot farther from its route has left it: replanned
   objective: total               # several missions at once: least total (or worst) time to water
   progress_period: 1.0           # [s] least time between two progress statuses of a mission
+  pose_type: PoseStamped         # robots' pose topics: PoseStamped or PoseWithCovarianceStamped
 # Fire missions: headquarters names a fire (position, radius, heat release rate, wind) and the
 # coordinator chooses the shooting pose (packages/ffrs_coordinator/include/ffrs_coordinator/fire.hpp).
 fire:

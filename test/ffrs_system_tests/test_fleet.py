@@ -49,6 +49,8 @@ def main():
     ap.add_argument("--repo", required=True)
     ap.add_argument("--work", required=True)
     ap.add_argument("--domain", required=True)
+    ap.add_argument("--pose-with-covariance", action="store_true",
+                    help="robots publish PoseWithCovarianceStamped (fleet.pose_type)")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     here = os.path.dirname(os.path.abspath(__file__))
@@ -59,7 +61,11 @@ def main():
             os.remove(f)
     cfg = os.path.join(a.work, "coordinator.yaml")
     with open(cfg, "w") as f:
-        f.write(open(os.path.join(here, "scenarios", "fleet3.yaml")).read())
+        text = open(os.path.join(here, "scenarios", "fleet3.yaml")).read()
+        if a.pose_with_covariance:
+            text = text.replace("\nfleet:\n", "\nfleet:\n  pose_type: PoseWithCovarianceStamped\n", 1)
+            check("pose_type: PoseWithCovarianceStamped" in text, "the configuration sets pose_type")
+        f.write(text)
         f.write(f"state_file: {state}\n")
     coord = [os.path.join(a.fleet_bin, "ffrs_coordinator"), "--config", cfg, "--domain", dom,
              "--prefix", prefix]
@@ -71,7 +77,8 @@ def main():
         out = os.path.join(a.work, "scenario")
         r = subprocess.run([os.path.join(a.fleet_bin, "ffrs_scenario"),
                             os.path.join(here, "scenarios", "block_and_fire.yaml"),
-                            "--domain", dom, "--prefix", prefix, "--out", out],
+                            "--domain", dom, "--prefix", prefix, "--out", out]
+                           + (["--pose-with-covariance"] if a.pose_with_covariance else []),
                            capture_output=True, text=True, timeout=240)
         print(r.stdout[-6000:])
         print(r.stderr[-2000:], file=sys.stderr)
@@ -88,6 +95,12 @@ def main():
         check(re.search(r"\[west\] planned: replanned, revision 2: robot shooter1 left its route",
                         open(log1).read()) is not None,
               "the coordinator replanned the mission whose shooter left its route")
+        check(re.search(r"\[nopair\] rejected: invalid request: unknown pair 'pair9' \(the pairs: "
+                        r"pair1, pair2, pair3\)", open(log1).read()) is not None,
+              "a mission for an unknown pair is rejected naming the pairs")
+        check(re.search(r"\[fourth\] rejected: no free pair: every pair has an active mission",
+                        open(log1).read()) is not None,
+              "a fire while every pair is busy is rejected: no free pair")
         svgs = [f for f in os.listdir(out) if f.endswith(".svg")]
         check(len(svgs) >= 5, f"a picture per plan revision ({len(svgs)} SVG files)")
         # Restart on the state file.

@@ -173,13 +173,17 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
       {"improve_time_budget", number(&fp.improve_time_budget)},
       {"exhaustive", boolean(&fp.exhaustive)}};
   YAML::Node pairs_node;
-  std::string objective = "total";
+  // Start from the values in `cfg`: a later parse (the command line's) keeps them.
+  std::string objective =
+      cfg->fleet.objective == coordinator::AssignObjective::kWorst ? "worst" : "total";
+  std::string pose_type = cfg->pose_with_covariance ? "PoseWithCovarianceStamped" : "PoseStamped";
   auto& fl = cfg->fleet;
   const std::map<std::string, Setter> fleet_f{{"hose_keepout", number(&fl.hose_keepout)},
                                               {"parked_inflation", number(&fl.parked_inflation)},
                                               {"deviation_limit", number(&fl.deviation_limit)},
                                               {"progress_period", number(&cfg->progress_period)},
-                                              {"objective", text(&objective)}};
+                                              {"objective", text(&objective)},
+                                              {"pose_type", text(&pose_type)}};
   const std::map<std::string, Setter> top{
       {"dds", section(&dds_f)},
       {"topics", section(&topic_f)},
@@ -245,6 +249,9 @@ bool parse_coordinator_config(const std::string& yaml_text, CoordinatorConfig* c
   std::string merr;
   if (!coordinator::validate(m, &merr)) return fail(error, "mission: " + merr);
   if (!check_fire_angles(fp, error)) return false;
+  if (pose_type != "PoseStamped" && pose_type != "PoseWithCovarianceStamped")
+    return fail(error, "key 'fleet.pose_type': 'PoseStamped' or 'PoseWithCovarianceStamped'");
+  cfg->pose_with_covariance = pose_type == "PoseWithCovarianceStamped";
   if (objective != "total" && objective != "worst")
     return fail(error, "key 'fleet.objective': 'total' or 'worst'");
   fl.objective = objective == "worst" ? coordinator::AssignObjective::kWorst

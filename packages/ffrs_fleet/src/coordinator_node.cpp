@@ -16,6 +16,7 @@
 #include "ffrs_msgs/msg/Schedule.h"
 #include "ffrs_msgs/msg/ShootingCandidate.h"
 #include "geometry_msgs/msg/PoseStamped.h"
+#include "geometry_msgs/msg/PoseWithCovarianceStamped.h"
 #include "nav_msgs/msg/OccupancyGrid.h"
 #include "nav_msgs/msg/Path.h"
 
@@ -99,11 +100,13 @@ CoordinatorNode::CoordinatorNode(const CoordinatorConfig& cfg)
   for (const PairConfig& pc : cfg_.pairs) {
     PairIo io;
     const auto& pt = pc.topics;
-    io.shooter_pose_r =
-        participant_.reader(&geometry_msgs_msg_dds__PoseStamped__desc,
-                            ros_topic(pre, pt.shooter_pose), topics::kShooterPose.profile);
-    io.hose_pose_r = participant_.reader(&geometry_msgs_msg_dds__PoseStamped__desc,
-                                         ros_topic(pre, pt.hose_pose), topics::kHosePose.profile);
+    const dds_topic_descriptor_t* pose_desc =
+        cfg_.pose_with_covariance ? &geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc
+                                  : &geometry_msgs_msg_dds__PoseStamped__desc;
+    io.shooter_pose_r = participant_.reader(pose_desc, ros_topic(pre, pt.shooter_pose),
+                                            topics::kShooterPose.profile);
+    io.hose_pose_r =
+        participant_.reader(pose_desc, ros_topic(pre, pt.hose_pose), topics::kHosePose.profile);
     io.schedule_w = participant_.writer(&ffrs_msgs_msg_dds__Schedule__desc,
                                         ros_topic(pre, pt.schedule), topics::kSchedule.profile);
     io.shooter_plan_w =
@@ -323,20 +326,26 @@ void CoordinatorNode::take_inputs() {
     for (const bool shooter : {true, false}) {
       const char* who = shooter ? "shooter" : "hose";
       const std::string& rid = shooter ? cfg_.pairs[p].spec.shooter_id : cfg_.pairs[p].spec.hose_id;
-      dds::take_each<geometry_msgs_msg_dds__PoseStamped_>(
-          shooter ? io_[p].shooter_pose_r : io_[p].hose_pose_r, [&](const auto& m) {
-            std::string err;
-            auto q = dds::pose_from_msg(m.pose, &err);
-            if (!q || !dds::frame_matches(m.header.frame_id, cfg_.frame_id)) {
-              std::fprintf(stderr, "ffrs_coordinator: %s pose rejected: %s\n",
-                           io_.size() == 1 ? who : rid.c_str(), q ? "unknown frame" : err.c_str());
-              return;
-            }
-            if (fleet_.set_pose(p, shooter, *q))
-              left.emplace_back(p, "robot " + rid + " left its route (" +
-                                       fmt1(fleet_.track(p, shooter).progress.deviation) +
-                                       " m from it)");
-          });
+      auto take = [&](const geometry_msgs_msg_dds__Pose_& pose, const char* frame) {
+        std::string err;
+        auto q = dds::pose_from_msg(pose, &err);
+        if (!q || !dds::frame_matches(frame, cfg_.frame_id)) {
+          std::fprintf(stderr, "ffrs_coordinator: %s pose rejected: %s\n",
+                       io_.size() == 1 ? who : rid.c_str(), q ? "unknown frame" : err.c_str());
+          return;
+        }
+        if (fleet_.set_pose(p, shooter, *q))
+          left.emplace_back(p, "robot " + rid + " left its route (" +
+                                   fmt1(fleet_.track(p, shooter).progress.deviation) +
+                                   " m from it)");
+      };
+      const dds_entity_t reader = shooter ? io_[p].shooter_pose_r : io_[p].hose_pose_r;
+      if (cfg_.pose_with_covariance)
+        dds::take_each<geometry_msgs_msg_dds__PoseWithCovarianceStamped_>(
+            reader, [&](const auto& m) { take(m.pose.pose, m.header.frame_id); });
+      else
+        dds::take_each<geometry_msgs_msg_dds__PoseStamped_>(
+            reader, [&](const auto& m) { take(m.pose, m.header.frame_id); });
     }
   }
   // Missions. Each is validated while its strings are on loan.

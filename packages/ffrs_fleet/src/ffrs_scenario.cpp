@@ -32,6 +32,7 @@
 #include "ffrs_msgs/msg/Mission.h"
 #include "ffrs_msgs/msg/MissionStatus.h"
 #include "geometry_msgs/msg/PoseStamped.h"
+#include "geometry_msgs/msg/PoseWithCovarianceStamped.h"
 #include "mission_report.hpp"
 #include "nav_msgs/msg/OccupancyGrid.h"
 #include "nav_msgs/msg/Path.h"
@@ -91,8 +92,9 @@ struct Scenario {
   ffrs::Footprint footprint{};
   std::vector<PairSpec> pairs;
   std::vector<Event> events;
-  int expect_planned = -1;  ///< missions planned at the end, at least (-1: not checked)
-  int expect_replans = -1;  ///< replans (revision > 1) expected at least
+  int expect_planned = -1;   ///< missions planned at the end, at least (-1: not checked)
+  int expect_replans = -1;   ///< replans (revision > 1) expected at least
+  int expect_rejected = -1;  ///< missions rejected at the end, exactly (-1: not checked)
 };
 
 bool fail(std::string* e, const std::string& why) {
@@ -194,6 +196,7 @@ bool load_scenario(const std::string& file, Scenario* s, std::string* err) {
     if (const YAML::Node x = root["expect"]) {
       if (x["planned"]) s->expect_planned = x["planned"].as<int>();
       if (x["replans"]) s->expect_replans = x["replans"].as<int>();
+      if (x["rejected"]) s->expect_rejected = x["rejected"].as<int>();
     }
   } catch (const YAML::Exception& e) {
     return fail(err, std::string("YAML: ") + e.what());
@@ -319,7 +322,7 @@ int main(int argc, char** argv) {
   std::string file, out = "out/scenario", prefix;
   int domain = 0, bench = 0;
   double timeout = 30.0;
-  bool no_pictures = false;
+  bool no_pictures = false, covariance = false;
   app.add_option("scenario", file, "scenario file (YAML or JSON)")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--prefix", prefix, "topic prefix after rt/");
@@ -327,6 +330,9 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout, "[s] to wait for the coordinator and for each plan");
   app.add_option("--bench", bench, "then block an active route N times and time the replans");
   app.add_flag("--no-pictures", no_pictures, "write no pictures");
+  app.add_flag(
+      "--pose-with-covariance", covariance,
+      "publish the poses as PoseWithCovarianceStamped (fleet.pose_type of the coordinator)");
   ffrs::dds::SecurityConfig security;
   ffrs::dds::add_security_options(app, &security);
   CLI11_PARSE(app, argc, argv);
@@ -366,11 +372,13 @@ int main(int argc, char** argv) {
     for (const PairSpec& ps : sc.pairs) {
       PairRun r;
       r.spec = ps;
-      r.shooter_pose_w =
-          p.writer(&geometry_msgs_msg_dds__PoseStamped__desc,
-                   ros_topic(prefix, ps.shooter_id + "/pose"), topics::kShooterPose.profile);
-      r.hose_pose_w = p.writer(&geometry_msgs_msg_dds__PoseStamped__desc,
-                               ros_topic(prefix, ps.hose_id + "/pose"), topics::kHosePose.profile);
+      const dds_topic_descriptor_t* pose_desc =
+          covariance ? &geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc
+                     : &geometry_msgs_msg_dds__PoseStamped__desc;
+      r.shooter_pose_w = p.writer(pose_desc, ros_topic(prefix, ps.shooter_id + "/pose"),
+                                  topics::kShooterPose.profile);
+      r.hose_pose_w =
+          p.writer(pose_desc, ros_topic(prefix, ps.hose_id + "/pose"), topics::kHosePose.profile);
       const std::string names[4] = {ps.shooter_id + "/plan", ps.hose_id + "/plan",
                                     ps.hose_id + "/rollback_plan", ps.hose_id + "/laid_hose"};
       for (int k = 0; k < 4; ++k)
@@ -408,10 +416,18 @@ int main(int argc, char** argv) {
     };
     auto publish_poses = [&]() {
       for (PairRun& r : pairs) {
-        auto ms = ffrs::dds::pose_stamped_now(r.shooter.pose, "map");
-        ffrs::dds::check(dds_write(r.shooter_pose_w, &ms), "dds_write pose");
-        auto mh = ffrs::dds::pose_stamped_now(r.hose.pose, "map");
-        ffrs::dds::check(dds_write(r.hose_pose_w, &mh), "dds_write pose");
+        for (const auto& [w, pose] :
+             {std::pair{r.shooter_pose_w, r.shooter.pose}, std::pair{r.hose_pose_w, r.hose.pose}}) {
+          auto ms = ffrs::dds::pose_stamped_now(pose, "map");
+          if (covariance) {
+            geometry_msgs_msg_dds__PoseWithCovarianceStamped_ mc{};
+            mc.header = ms.header;
+            mc.pose.pose = ms.pose;
+            ffrs::dds::check(dds_write(w, &mc), "dds_write pose");
+          } else {
+            ffrs::dds::check(dds_write(w, &ms), "dds_write pose");
+          }
+        }
       }
     };
     auto send_mission = [&](const MissionSpec& ms) {
@@ -441,6 +457,7 @@ int main(int argc, char** argv) {
     // Statuses of the missions: last state and reason; fires for the pictures.
     struct MissionSeen {
       std::string state, reason, pair;
+      std::optional<Clock::time_point> sent, answered;  ///< real times
       std::uint32_t revision = 0;
       bool has_fire = false;
       Point2 fire{};
@@ -592,6 +609,8 @@ int main(int argc, char** argv) {
         if (!seen.count(id)) order.push_back(id);
         MissionSeen& m = seen[id];
         m.state = st.state_name ? st.state_name : "";
+        if (!m.answered && (m.state == "planned" || m.state == "rejected"))
+          m.answered = Clock::now();
         m.reason = st.reason ? st.reason : "";
         m.pair = st.pair_id ? st.pair_id : "";
         if (st.has_fire) {
@@ -691,6 +710,9 @@ int main(int argc, char** argv) {
           finish_pending("before the next mission");
           send_mission(ev.mission);
           sent.push_back(ev.mission.id);
+          seen[ev.mission.id].sent = Clock::now();
+          if (std::find(order.begin(), order.end(), ev.mission.id) == order.end())
+            order.push_back(ev.mission.id);
         } else if (ev.kind == Event::kDetour) {
           // The robot leaves its route sideways; it goes on along the next plan it receives.
           finish_pending("before the detour");
@@ -861,13 +883,17 @@ int main(int argc, char** argv) {
 
     // ---- summary
     std::printf("\nsummary\n");
-    std::printf("%-12s %-10s %-9s %s\n", "mission", "state", "pair", "reason");
-    int planned = 0;
+    std::printf("%-12s %-10s %-9s %9s  %s\n", "mission", "state", "pair", "answer", "reason");
+    int planned = 0, rejected = 0;
     for (const std::string& id : order) {
       const MissionSeen& m = seen[id];
       planned += m.state == "planned";
-      std::printf("%-12s %-10s %-9s %s\n", id.c_str(), m.state.c_str(),
-                  m.pair.empty() ? "-" : m.pair.c_str(), m.reason.substr(0, 160).c_str());
+      rejected += m.state == "rejected";
+      char answer[32] = "-";
+      if (m.sent && m.answered)
+        std::snprintf(answer, sizeof answer, "%.0f ms", secs(*m.answered - *m.sent) * 1000);
+      std::printf("%-12s %-10s %-9s %9s  %s\n", id.c_str(), m.state.c_str(),
+                  m.pair.empty() ? "-" : m.pair.c_str(), answer, m.reason.substr(0, 160).c_str());
     }
     // The last plan set of every pair, as CSV (seq,x,y,yaw), for comparisons after the run.
     for (const PairRun& r : pairs) {
@@ -910,6 +936,9 @@ int main(int argc, char** argv) {
     if (sc.expect_planned >= 0 && planned < sc.expect_planned)
       problem("expected at least " + std::to_string(sc.expect_planned) + " planned missions, got " +
               std::to_string(planned));
+    if (sc.expect_rejected >= 0 && rejected != sc.expect_rejected)
+      problem("expected " + std::to_string(sc.expect_rejected) + " rejected missions, got " +
+              std::to_string(rejected));
     if (sc.expect_replans >= 0 && replans < sc.expect_replans)
       problem("expected at least " + std::to_string(sc.expect_replans) + " replans, got " +
               std::to_string(replans));

@@ -270,4 +270,16 @@ TEST(CoordinatorConfig, BadPairsAreNamed) {
             std::string::npos);
   EXPECT_NE(parse_error("fleet: {deviation_limit: 0}\n").find("deviation_limit"),
             std::string::npos);
+  EXPECT_NE(parse_error("fleet: {pose_type: Odometry}\n").find("fleet.pose_type"),
+            std::string::npos);
+  ff::CoordinatorConfig cfg;
+  std::string err;
+  ASSERT_TRUE(
+      ff::parse_coordinator_config("fleet: {pose_type: PoseWithCovarianceStamped}\n", &cfg, &err))
+      << err;
+  EXPECT_TRUE(cfg.pose_with_covariance);
+  ASSERT_TRUE(ff::parse_coordinator_config("fleet: {objective: worst}\n", &cfg, &err)) << err;
+  ASSERT_TRUE(ff::parse_coordinator_config("dds: {domain_id: 7}\n", &cfg, &err)) << err;
+  EXPECT_TRUE(cfg.pose_with_covariance);  // a later parse keeps what an earlier one set
+  EXPECT_EQ(cfg.fleet.objective, ffrs::coordinator::AssignObjective::kWorst);
 }

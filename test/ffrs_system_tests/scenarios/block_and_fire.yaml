@@ -1,7 +1,8 @@
 # Two fires at once on the default map, three pairs in the staging yard. At t = 10 s debris
 # blocks the road 25 m ahead of the shooter sent to the tank farm fire (a map update); at
 # t = 20 s the shooter of pair1 leaves its route (5 m to the left); at t = 30 s a third fire
-# breaks out and takes the remaining pair. Scenario time stands still
+# breaks out and takes the remaining pair. Then a mission for a pair that does not exist and one
+# more fire while every pair is busy: both rejected with the reason. Scenario time stands still
 # while a mission waits for its plan (pause_while_planning, the default).
 map: ../../../config/maps/petrochem.yaml
 speed_up: 10          # scenario seconds per real second
@@ -17,6 +18,9 @@ events:
   - {t: 10, block: {id: debris, on_route_of: tankfarm, ahead: 25, size: 4}}
   - {t: 20, detour: {robot: shooter1, offset: 5}}
   - {t: 30, mission: {id: east, fire: [240, 80, 5], source: [260, 12]}}
+  - {t: 35, mission: {id: nopair, pair: pair9, target: [150, 20, 0], source: [150, 12]}}
+  - {t: 40, mission: {id: fourth, fire: [150, 140, 5], source: [150, 12]}}
 expect:
-  planned: 3          # every fire has a pair and a valid plan at the end
+  planned: 3          # the three fires have a pair and a valid plan at the end
+  rejected: 2         # nopair (unknown pair), fourth (no free pair)
   replans: 2          # the blocked route and the robot off its route were replanned

@@ -66,6 +66,9 @@ struct CoordinatorConfig {
   coordinator::FleetParams fleet;  ///< key `fleet`: obstacles between pairs, deviation limit
   /// [s] key `fleet.progress_period`: least time between two progress statuses of a mission.
   double progress_period = 1.0;
+  /// Key `fleet.pose_type`: the robots' pose topics carry geometry_msgs/PoseStamped (false) or
+  /// PoseWithCovarianceStamped (true, as a localisation such as AMCL publishes).
+  bool pose_with_covariance = false;
 };
 
 /**

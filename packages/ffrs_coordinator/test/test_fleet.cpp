@@ -254,3 +254,42 @@ TEST_F(FleetPlant, MissionThatMustCrossAnotherPairsHoseIsRejectedNamingIt) {
   const auto blocked1 = fleet->blocked_map(1);
   EXPECT_TRUE(blocked1->grid.blocked(blocked1->grid.cell_x(100.0), blocked1->grid.cell_y(30.0)));
 }
+
+TEST_F(FleetPlant, ReplanToTheSameRoutesIsNoNewRevision) {
+  ASSERT_GE(
+      fleet->assign({target_mission("west", {60.0, 80.0, deg(90)}, {35.0, 10.0})}, {0}).pair_of[0],
+      0);
+  const fc::ActiveMission before = *fleet->active(0);
+  // The robots still at their starts, nothing changed: planning again gives the same routes.
+  const fc::FleetPlanner::Replan r = fleet->replan(0, "test");
+  ASSERT_EQ(r.plan.state, fc::MissionState::kPlanned) << r.plan.reason;
+  EXPECT_TRUE(r.unchanged);
+  EXPECT_FALSE(r.replanned);
+  EXPECT_EQ(fleet->active(0)->revision, 1u);
+  EXPECT_EQ(fleet->active(0)->shooter.size(), before.shooter.size());
+}
+
+TEST_F(FleetPlant, NewZoneOnARouteIsReplannedAroundAndTheReasonSaysSo) {
+  ASSERT_GE(
+      fleet->assign({target_mission("west", {60.0, 80.0, deg(90)}, {35.0, 10.0})}, {0}).pair_of[0],
+      0);
+  const fc::ActiveMission before = *fleet->active(0);
+  const Pose2D mid = before.shooter[before.shooter.size() / 2];
+  ffrs::Zone z;
+  z.id = "gas";
+  z.center = {mid.x, mid.y};
+  z.radius = 3.0;
+  std::string err;
+  ASSERT_TRUE(fleet->set_zones({z}, &err)) << err;
+  const auto rs = fleet->recheck("hazard zones changed");
+  ASSERT_EQ(rs.size(), 1u);
+  EXPECT_TRUE(rs[0].replanned) << rs[0].plan.reason;
+  EXPECT_EQ(rs[0].reason.rfind("hazard zones changed: the shooter's route blocked at", 0), 0u)
+      << rs[0].reason;
+  const fc::ActiveMission& after = *fleet->active(0);
+  EXPECT_EQ(after.revision, 2u);
+  EXPECT_EQ(after.revision_reason, rs[0].reason);
+  for (const Path* p : {&after.shooter, &after.hose, &after.rollback})
+    for (const Pose2D& q : *p)
+      EXPECT_GT(footprint_distance(ffrs::Footprint{}, q, z.center), z.radius - 1e-9);
+}

@@ -610,6 +610,19 @@ void CoordinatorNode::handle_missions(std::vector<MissionIntake> missions) {
                        fire ? &*fire : nullptr);
       }
     } else {
+      // Every mission of a joint assignment is planned for every free pair: a burst is cut to
+      // the first kMaxJoint missions (at most one pair each anyway), the rest answered at once.
+      constexpr std::size_t kMaxJoint = 8;
+      const std::size_t keep = std::max(kMaxJoint, free.size());
+      for (std::size_t k = keep; k < unnamed.size(); ++k) {
+        const auto fire = fire_of(unnamed[k]);
+        publish_status(unnamed[k].id, MissionState::kRejected,
+                       "no free pair left: more than " + std::to_string(keep) +
+                           " missions without a pair arrived at once for " +
+                           std::to_string(free.size()) + " free pairs; send it again later",
+                       fire ? &*fire : nullptr);
+      }
+      if (unnamed.size() > keep) unnamed.resize(keep);
       std::vector<MissionRequest> rqs;
       for (const MissionIntake& m : unnamed) {
         const auto fire = fire_of(m);

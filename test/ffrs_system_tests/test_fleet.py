@@ -18,6 +18,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_faults import block_rect, read_map, write_map  # noqa: E402  (the map helpers)
+
 FAILURES = []
 
 
@@ -139,6 +142,34 @@ def main():
         check(not re.search(r"\] planning", text2), "nothing planned again after the restart")
         check(len(re.findall(r"planned: restored from the state file", text2)) == 3,
               "all three missions restored")
+        # After the restart the world changes again: a block on the middle of the tank farm
+        # mission's shooter route (a map update from a new map publisher). That mission gets
+        # the next revision from its restored request, the others stay as they are.
+        tank = [(p, rv) for p, mi, rv in finals if mi == "tankfarm"]
+        if check(len(tank) == 1, "the tank farm mission has a pair"):
+            pair, rev = tank[0]
+            route = [(float(x), float(y)) for x, y, _ in
+                     load_csv(os.path.join(out, "final", pair, "shooter.csv"))]
+            bx, by = route[len(route) // 2]
+            m = read_map(os.path.join(a.repo, "config", "maps", "petrochem.yaml"))
+            block_rect(m, bx - 2, by - 2, bx + 2, by + 2)
+            blocked_yaml = os.path.join(a.work, "blocked.yaml")
+            write_map(m, blocked_yaml)
+            mp.send_signal(signal.SIGINT)
+            mp.wait(10)
+            mp2 = subprocess.Popen([os.path.join(a.dds_bin, "ffrs_map_pub"), blocked_yaml,
+                                    "--domain", dom, "--prefix", prefix],
+                                   stdout=open(os.path.join(a.work, "map_pub_2.log"), "w"),
+                                   stderr=subprocess.STDOUT)
+            procs.append(mp2)
+            nxt = int(rev) + 1
+            check(wait_log(log2, rf"\[tankfarm\] planned: replanned, revision {nxt}: map update", 30),
+                  f"after the restart a block on its route replans tankfarm to revision {nxt}")
+            time.sleep(1.0)
+            text2 = open(log2).read()
+            others = [mi for _, mi, _ in finals if mi != "tankfarm"]
+            check(not any(re.search(rf"\[{mi}\] planned: replanned", text2) for mi in others),
+                  f"the other missions ({', '.join(others)}) are not replanned")
     finally:
         for p in procs:
             if p.poll() is None:

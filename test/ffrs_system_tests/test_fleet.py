@@ -7,7 +7,8 @@ the time, curvature, spacing, reverse motion, other pairs' laid hoses) and exits
 all pass and the expectations of the scenario hold. Then the coordinator is killed (SIGKILL)
 and started again on its state file: every pair's mission, revision and routes come back; the
 same missions sent again are answered from the published plans, bit for bit the routes the
-scenario received last, and nothing is planned again. The scenario also moves a shooter off its
+scenario received last, and nothing is planned again; a road blocked after the restart replans
+the mission it blocks (next revision) and no other. The scenario also moves a shooter off its
 route: its mission is replanned from where the shooter is."""
 import argparse
 import csv

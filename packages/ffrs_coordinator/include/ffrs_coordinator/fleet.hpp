@@ -146,7 +146,9 @@ class FleetPlanner {
   FleetPlanner(const FleetPlanner&) = delete;
   FleetPlanner& operator=(const FleetPlanner&) = delete;
 
+  /// @brief The pairs, in configuration order (indexes of the other calls).
   const std::vector<PairSpec>& pairs() const { return pairs_; }
+  /// @brief The fleet parameters given at construction.
   const FleetParams& params() const { return params_; }
   /// @brief Index of the pair with id `id`, -1 when there is none.
   int pair_index(const std::string& id) const;
@@ -155,8 +157,11 @@ class FleetPlanner {
   void set_map(std::shared_ptr<const MapContext> map);
   /// @brief Headquarters' zones; false (nothing changed) when they do not rasterise.
   bool set_zones(std::vector<Zone> zones, std::string* error);
+  /// @brief True once a map was set.
   bool has_map() const { return static_cast<bool>(map_); }
+  /// @brief The map as set (obstacles only).
   const std::shared_ptr<const MapContext>& map() const { return map_; }
+  /// @brief Headquarters' zones in force.
   const std::vector<Zone>& zones() const { return zones_; }
 
   /// @brief The robots' tracked state.
@@ -169,6 +174,7 @@ class FleetPlanner {
   /// its progress on the pair's active mission. Returns true when the robot has left its route
   /// (deviation above the limit) and did not before.
   bool set_pose(std::size_t pair, bool shooter, const Pose2D& pose);
+  /// @brief The tracked state of a pair's shooter (`shooter`) or hose robot.
   const Track& track(std::size_t pair, bool shooter) const;
 
   /// @brief The active mission of a pair (std::nullopt: the pair is free).

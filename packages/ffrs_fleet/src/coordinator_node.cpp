@@ -289,7 +289,15 @@ int CoordinatorNode::run() {
   return 0;
 }
 
-bool CoordinatorNode::ready() const { return waiting_for().empty(); }
+bool CoordinatorNode::ready() const {
+  if (waiting_for().empty()) return true;
+  // Several pairs: a silent robot (a pair out of service) does not hold every mission once
+  // discovery has had map_wait since the start; its pair is then not assigned ("no pose").
+  return io_.size() > 1 && fleet_.has_map() &&
+         std::chrono::steady_clock::now() - started_ >
+             std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                 std::chrono::duration<double>(cfg_.map_wait));
+}
 
 std::string CoordinatorNode::waiting_for() const {
   if (!fleet_.has_map()) return "the map";

@@ -115,6 +115,7 @@ class CoordinatorNode {
   void remember(const std::string& id, coordinator::MissionState state, const std::string& reason);
   std::string ledger_file() const { return cfg_.state_file + ".missions"; }
   bool newer_mission_waiting();
+  /// Map and every robot's pose in (several pairs: or map_wait since the start and the map).
   bool ready() const;
   /// What a held mission still waits for ("" when ready).
   std::string waiting_for() const;
@@ -130,7 +131,7 @@ class CoordinatorNode {
   dds_entity_t waitset_, guard_;
   std::vector<PairIo> io_;
   coordinator::FleetPlanner fleet_;
-  bool zones_refused_ = false;  ///< the last map refused the zone set
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   /// Valid missions that arrived before the map or the poses.
   struct HeldMission {
     MissionIntake mission;

@@ -5,14 +5,9 @@ project(ffrs_coordinator VERSION 0.1.0 LANGUAGES CXX)
 # rollback and laid-hose checks. The coordinator node links this library.
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_default_build_type()
-
-include(CTest)
-include(GNUInstallDirs)
-
+ffrs_package(DEPENDS CLI11)
 find_package(ffrs_core REQUIRED)
 find_package(ffrs_io REQUIRED)
-find_package(CLI11 REQUIRED)
 
 add_library(ffrs_coordinator
   src/fire.cpp

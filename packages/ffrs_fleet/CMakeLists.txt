@@ -2,12 +2,10 @@ cmake_minimum_required(VERSION 3.16)
 project(ffrs_fleet VERSION 0.1.0 LANGUAGES CXX)
 
 find_package(ffrs_cmake REQUIRED)
-ffrs_default_build_type()
-include(GNUInstallDirs)
+ffrs_package(DEPENDS CLI11)
 find_package(ffrs_coordinator REQUIRED)
 find_package(ffrs_dds REQUIRED)
 find_package(ffrs_io REQUIRED)
-find_package(CLI11 REQUIRED)
 
 add_library(ffrs_fleet src/coordinator_config.cpp src/coordinator_node.cpp src/mission_intake.cpp
   src/state_store.cpp)
@@ -27,7 +25,6 @@ set_target_properties(ffrs_coordinator ffrs_mission ffrs_scenario PROPERTIES
 install(TARGETS ffrs_coordinator ffrs_mission ffrs_scenario RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # ---- tests
-include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)

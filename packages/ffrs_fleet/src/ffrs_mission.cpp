@@ -99,10 +99,8 @@ int main(int argc, char** argv) {
   app.add_option("--gap-max", gap_max, "[m] (0: default)");
   app.add_option("--shooter-speed", v_shooter, "[m/s] (0: default)");
   app.add_option("--hose-speed", v_hose, "[m/s] (0: default)");
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--prefix", prefix, "topic prefix after rt/");
   ffrs::dds::SecurityConfig security;
-  ffrs::dds::add_security_options(app, &security);
+  ffrs::dds::add_participant_options(app, &domain, &prefix, &security);
   app.add_option("--timeout", timeout, "seconds to wait for the outcome");
   app.add_option("--out", out, "folder for the received routes (CSV)");
   std::string picture;

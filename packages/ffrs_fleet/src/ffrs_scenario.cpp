@@ -324,8 +324,8 @@ int main(int argc, char** argv) {
   double timeout = 30.0;
   bool no_pictures = false, covariance = false;
   app.add_option("scenario", file, "scenario file (YAML or JSON)")->required();
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--prefix", prefix, "topic prefix after rt/");
+  ffrs::dds::SecurityConfig security;
+  ffrs::dds::add_participant_options(app, &domain, &prefix, &security);
   app.add_option("--out", out, "folder for the pictures and the summary");
   app.add_option("--timeout", timeout, "[s] to wait for the coordinator and for each plan");
   app.add_option("--bench", bench, "then block an active route N times and time the replans");
@@ -333,8 +333,6 @@ int main(int argc, char** argv) {
   app.add_flag(
       "--pose-with-covariance", covariance,
       "publish the poses as PoseWithCovarianceStamped (fleet.pose_type of the coordinator)");
-  ffrs::dds::SecurityConfig security;
-  ffrs::dds::add_security_options(app, &security);
   CLI11_PARSE(app, argc, argv);
 
   Scenario sc;

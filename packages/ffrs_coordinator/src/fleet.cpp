@@ -130,20 +130,7 @@ std::optional<GridMap> with_fleet_obstacles(const GridMap& map, const FleetObsta
     }
   }
   for (const FleetObstacles::Parked& pk : obs.parked) {
-    const OrientedRect rect = footprint_rect(pk.footprint, pk.pose, parked_inflation);
-    double x0 = kInf, y0 = kInf, x1 = -kInf, y1 = -kInf;
-    for (const Point2& c : corners(rect)) {
-      x0 = std::min(x0, c.x);
-      y0 = std::min(y0, c.y);
-      x1 = std::max(x1, c.x);
-      y1 = std::max(y1, c.y);
-    }
-    const int i0 = std::max(0, map.cell_x(x0)), i1 = std::min(map.width() - 1, map.cell_x(x1));
-    const int j0 = std::max(0, map.cell_y(y0)), j1 = std::min(map.height() - 1, map.cell_y(y1));
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i)
-        if (rects_overlap(rect, OrientedRect{map.cell_center(i, j), 0.0, 0.5 * res, 0.5 * res}))
-          cells[map.index(i, j)] = 1;
+    mark_rect(map, footprint_rect(pk.footprint, pk.pose, parked_inflation), &cells);
   }
   return GridMap::create(map.width(), map.height(), res, map.origin(), std::move(cells), error);
 }

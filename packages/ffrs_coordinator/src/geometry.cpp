@@ -91,9 +91,7 @@ Pose2D pose_at(const Path& path, const std::vector<double>& s_at, double s, std:
   return {a.x + u * (b.x - a.x), a.y + u * (b.y - a.y), std::atan2(b.y - a.y, b.x - a.x)};
 }
 
-std::optional<GridMap> block_rect(const GridMap& map, const OrientedRect& rect,
-                                  std::string* error) {
-  std::vector<std::uint8_t> cells = map.cells();
+void mark_rect(const GridMap& map, const OrientedRect& rect, std::vector<std::uint8_t>* cells) {
   const double res = map.resolution();
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   for (const Point2& p : corners(rect)) {
@@ -108,10 +106,17 @@ std::optional<GridMap> block_rect(const GridMap& map, const OrientedRect& rect,
     for (int i = i0; i <= i1; ++i) {
       const Point2 c = map.cell_center(i, j);
       const OrientedRect cell{c, 0.0, 0.5 * res, 0.5 * res};
-      if (rects_overlap(rect, cell)) cells[map.index(i, j)] = 1;
+      if (rects_overlap(rect, cell)) (*cells)[map.index(i, j)] = 1;
     }
   }
-  return GridMap::create(map.width(), map.height(), res, map.origin(), std::move(cells), error);
+}
+
+std::optional<GridMap> block_rect(const GridMap& map, const OrientedRect& rect,
+                                  std::string* error) {
+  std::vector<std::uint8_t> cells = map.cells();
+  mark_rect(map, rect, &cells);
+  return GridMap::create(map.width(), map.height(), map.resolution(), map.origin(),
+                         std::move(cells), error);
 }
 
 bool line_free(const GridMap& map, Point2 a, Point2 b, double step) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -79,6 +80,10 @@ Pose2D pose_at(const Path& path, const std::vector<double>& s_at, double s,
 
 /// @brief Index of the last point whose arc length is <= s + 1e-9 [m] (0 for s < 0).
 std::size_t index_at_or_before(const std::vector<double>& s_at, double s);
+
+/// @brief Sets to 1 the entries of `cells` (a copy of map.cells()) of every cell whose square
+/// overlaps `rect`.
+void mark_rect(const GridMap& map, const OrientedRect& rect, std::vector<std::uint8_t>* cells);
 
 /**
  * @brief A copy of `map` in which every cell whose square overlaps `rect` is blocked.

@@ -310,6 +310,7 @@ def cdr():
     c.boolean(False)
     for v in (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0):  # no fire: position x, y, z, radius, Q, wind
         c.f64(v)
+    c.string("")  # pair_id: the coordinator assigns a pair
     put("cdr", "accept_mission", cdr_file(4, c.b))
     for name, radius in (("accept_mission_fire", 8.0), ("reject_mission_fire_negative", -3.0)):
         c = Cdr()
@@ -317,6 +318,7 @@ def cdr():
         c.boolean(True)
         for v in (174.0, 94.0, 0.0, radius, 0.0, math.pi / 2, 3.0):
             c.f64(v)
+        c.string("pair1")
         put("cdr", name, cdr_file(4, c.b))
     # HazardZones: a circle and a triangle; a polygon of 2 vertices
     for name, verts in (("accept_hazard_zones", [(0, 0), (10, 0), (0, 10)]),

@@ -14,6 +14,7 @@
 #include "ffrs_coordinator/fleet.hpp"
 #include "ffrs_coordinator/geometry.hpp"
 #include "ffrs_io/map_io.hpp"
+#include "test_maps.hpp"
 
 namespace fc = ffrs::coordinator;
 using ffrs::GridMap;
@@ -28,18 +29,7 @@ namespace {
 double deg(double d) { return d * kPi / 180.0; }
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::shared_ptr<const MapContext> plant_map() {
-  static std::shared_ptr<const MapContext> ctx = [] {
-    std::string err;
-    auto g = ffrs::io::load_map_yaml(FFRS_COORDINATOR_TEST_MAP, &err);
-    if (!g) {
-      ADD_FAILURE() << "cannot load " << FFRS_COORDINATOR_TEST_MAP << ": " << err;
-      std::abort();
-    }
-    return std::make_shared<const MapContext>(std::move(*g));
-  }();
-  return ctx;
-}
+using ffrs::coordinator::test::plant_map;
 
 Path straight(double x0, double y0, double x1, double n) {
   Path p;

@@ -14,6 +14,7 @@
 #include "ffrs_core/path_metrics.hpp"
 #include "ffrs_io/curvature.hpp"
 #include "ffrs_io/map_io.hpp"
+#include "test_maps.hpp"
 
 namespace fc = ffrs::coordinator;
 using ffrs::Footprint;
@@ -28,18 +29,7 @@ namespace {
 
 double deg(double d) { return d * kPi / 180.0; }
 
-std::shared_ptr<const MapContext> plant_map() {
-  static std::shared_ptr<const MapContext> ctx = [] {
-    std::string err;
-    auto g = ffrs::io::load_map_yaml(FFRS_COORDINATOR_TEST_MAP, &err);
-    if (!g) {
-      ADD_FAILURE() << "cannot load " << FFRS_COORDINATOR_TEST_MAP << ": " << err;
-      std::abort();
-    }
-    return std::make_shared<const MapContext>(std::move(*g));
-  }();
-  return ctx;
-}
+using ffrs::coordinator::test::plant_map;
 
 // Shooter in the staging yard at the default demo start, the hose robot 6 m behind it.
 fc::MissionRequest mission(Pose2D target, Point2 source) {

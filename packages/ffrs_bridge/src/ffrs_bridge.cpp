@@ -418,7 +418,11 @@ class Bridge {
       }
       case Role::kMissionStatus: {
         const auto& m = *static_cast<const ffrs_msgs_msg_dds__MissionStatus_*>(sample.get());
-        if (m.state == 4) return;  // superseded: a newer mission is the current one
+        // MissionStatus.state: 2 planned (0 accepted, 1 planning, 3 rejected, 4 superseded).
+        // The fire and the shooting pose drawn are those of the planned routes: the other
+        // statuses (a mission still planning, one rejected) leave the scene as it is.
+        constexpr uint8_t kPlanned = 2;
+        if (m.state != kPlanned) return;
         sc.mission_id = m.mission_id ? m.mission_id : "";
         sc.fire.reset();
         sc.shooting_pose.reset();

@@ -222,6 +222,8 @@ std::vector<int> assign_pairs(const std::vector<std::vector<double>>& cost,
 
 struct FleetPlanner::PairState {
   std::optional<ActiveMission> active;
+  std::optional<ActiveMission> retained;  // a failed mission whose hose and shooter stay put
+  std::string obstacle_error;             // the other pairs' obstacles could not be blocked
   Track shooter, hose;
   bool shooter_off = false, hose_off = false;    // left the route (reported once)
   std::unique_ptr<MissionPlanner> planner;       // map + zones + other pairs' obstacles
@@ -271,6 +273,7 @@ void FleetPlanner::invalidate_others(std::size_t pair) {
 void FleetPlanner::set_active(std::size_t pair, ActiveMission m) {
   PairState& s = *state_[pair];
   s.active = std::move(m);
+  s.retained.reset();
   s.shooter.progress = {};
   s.hose.progress = {};
   s.hose.on_rollback = false;
@@ -279,8 +282,10 @@ void FleetPlanner::set_active(std::size_t pair, ActiveMission m) {
   invalidate_others(pair);
 }
 
-void FleetPlanner::clear_active(std::size_t pair) {
-  state_[pair]->active.reset();
+void FleetPlanner::clear_active(std::size_t pair, bool keep_obstacles) {
+  PairState& s = *state_[pair];
+  if (keep_obstacles && s.active) s.retained = std::move(s.active);
+  s.active.reset();
   invalidate_others(pair);
 }
 
@@ -321,8 +326,9 @@ bool FleetPlanner::set_pose(std::size_t pair, bool shooter, const Pose2D& pose) 
 FleetObstacles FleetPlanner::obstacles_for(std::size_t pair) const {
   FleetObstacles o;
   for (std::size_t i = 0; i < pairs_.size(); ++i) {
-    if (i == pair || !state_[i]->active) continue;
-    const ActiveMission& m = *state_[i]->active;
+    const PairState& other = *state_[i];
+    if (i == pair || (!other.active && !other.retained)) continue;
+    const ActiveMission& m = other.active ? *other.active : *other.retained;
     if (!m.laid_hose.empty()) o.hoses.push_back({pairs_[i].id, m.mission_id, &m.laid_hose});
     if (!m.shooter.empty())
       o.parked.push_back(
@@ -339,11 +345,14 @@ MissionPlanner& FleetPlanner::planner(std::size_t pair) {
     cf.hose_robot = pairs_[pair].hose_robot;
     const FleetObstacles obs = obstacles_for(pair);
     std::shared_ptr<const MapContext> m = map_;
+    s.obstacle_error.clear();
     if (map_ && !obs.empty()) {
       std::string err;
       if (auto g = with_fleet_obstacles(map_->grid, obs, params_.hose_keepout,
                                         params_.parked_inflation, &err))
         m = std::make_shared<const MapContext>(std::move(*g));
+      else
+        s.obstacle_error = err.empty() ? "unknown error" : err;  // plan() fails closed
     }
     s.planner = std::make_unique<MissionPlanner>(m, cf, zones_);
     s.dirty = false;
@@ -357,7 +366,17 @@ std::shared_ptr<const MapContext> FleetPlanner::blocked_map(std::size_t pair) {
 
 MissionPlan FleetPlanner::plan(std::size_t pair, const MissionRequest& request,
                                const CancelFn& cancel) {
-  MissionPlan out = planner(pair).plan(request, cancel);
+  MissionPlanner& mp = planner(pair);
+  if (!state_[pair]->obstacle_error.empty()) {  // never plan without the other pairs' hoses
+    MissionPlan out;
+    out.mission_id = request.mission_id;
+    out.state = MissionState::kRejected;
+    out.rejection = Rejection::kInvalidRequest;
+    out.reason = "cannot block the other pairs' hoses and shooters in the map: " +
+                 state_[pair]->obstacle_error;
+    return out;
+  }
+  MissionPlan out = mp.plan(request, cancel);
   if (out.state == MissionState::kPlanned || out.rejection == Rejection::kCancelled ||
       out.rejection == Rejection::kInvalidRequest || out.rejection == Rejection::kTimeBudget)
     return out;

@@ -245,6 +245,33 @@ TEST_F(FleetPlant, MissionThatMustCrossAnotherPairsHoseIsRejectedNamingIt) {
   EXPECT_TRUE(blocked1->grid.blocked(blocked1->grid.cell_x(100.0), blocked1->grid.cell_y(30.0)));
 }
 
+TEST_F(FleetPlant, AFailedMissionsHoseStaysAnObstacleUntilThePairsNextMission) {
+  fc::ActiveMission wall;
+  wall.mission_id = "wall";
+  for (double x = 1.5; x <= 298.5; x += 0.5) wall.laid_hose.push_back({x, 30.0, 0.0});
+  wall.shooter = {{150.0, 34.0, 0.0}, {150.5, 34.0, 0.0}};
+  auto hose_blocked_for_pair1 = [&] {
+    const auto m = fleet->blocked_map(1);
+    return m->grid.blocked(m->grid.cell_x(100.0), m->grid.cell_y(30.0));
+  };
+  fleet->set_active(0, wall);
+  ASSERT_TRUE(hose_blocked_for_pair1());
+  // Its replan failed while under way: the pair is free, its hose still lies there.
+  fleet->clear_active(0, /*keep_obstacles=*/true);
+  EXPECT_FALSE(fleet->active(0).has_value());
+  EXPECT_TRUE(hose_blocked_for_pair1());
+  // The pair's next mission replaces it.
+  fc::ActiveMission next;
+  next.mission_id = "next";
+  next.shooter = {{20.0, 10.0, 0.0}, {20.5, 10.0, 0.0}};
+  fleet->set_active(0, next);
+  EXPECT_FALSE(hose_blocked_for_pair1());
+  // A superseded mission frees its hose at once.
+  fleet->set_active(0, wall);
+  fleet->clear_active(0);
+  EXPECT_FALSE(hose_blocked_for_pair1());
+}
+
 TEST_F(FleetPlant, ReplanToTheSameRoutesIsNoNewRevision) {
   ASSERT_GE(
       fleet->assign({target_mission("west", {60.0, 80.0, deg(90)}, {35.0, 10.0})}, {0}).pair_of[0],

@@ -417,7 +417,7 @@ void CoordinatorNode::take_inputs() {
   // The world changed or a robot left its route: re-check, replan what is invalidated.
   if (!world_change.empty()) apply_replans(fleet_.recheck(world_change));
   for (const auto& [p, why] : left)
-    if (fleet_.active(p)) apply_replans({fleet_.replan(p, why)});
+    if (fleet_.has_map() && fleet_.active(p)) apply_replans({fleet_.replan(p, why)});
   publish_progress();
 }
 
@@ -621,7 +621,7 @@ void CoordinatorNode::handle_missions(std::vector<MissionIntake> missions) {
       // Every mission of a joint assignment is planned for every free pair: a burst is cut to
       // the first kMaxJoint missions (at most one pair each anyway), the rest answered at once.
       constexpr std::size_t kMaxJoint = 8;
-      const std::size_t keep = std::max(kMaxJoint, free.size());
+      const std::size_t keep = kMaxJoint;
       for (std::size_t k = keep; k < unnamed.size(); ++k) {
         const auto fire = fire_of(unnamed[k]);
         publish_status(unnamed[k].id, MissionState::kRejected,
@@ -665,7 +665,7 @@ void CoordinatorNode::apply_replans(const std::vector<coordinator::FleetPlanner:
         save_state();
       }
       io.current_mission.clear();
-      fleet_.clear_active(p);
+      fleet_.clear_active(p, /*keep_obstacles=*/true);  // its hose and shooter are out there
       publish_status(r.mission_id, MissionState::kRejected, reason,
                      io.published ? &*io.published : nullptr, static_cast<int>(p));
       continue;
@@ -714,14 +714,15 @@ void CoordinatorNode::publish_progress() {
                    "under way: shooter " + fmt1(ts.progress.s) + " of " + fmt1(ts.progress.length) +
                        " m, hose robot " + fmt1(th.progress.s) + " of " + fmt1(th.progress.length) +
                        " m" + (th.on_rollback ? " (rollback)" : ""),
-                   &*io.published, static_cast<int>(p));
+                   &*io.published, static_cast<int>(p), /*remember=*/false);
   }
 }
 
 void CoordinatorNode::publish_status(const std::string& id, MissionState state,
-                                     const std::string& reason, const PublishedPlan* plan,
-                                     int pair) {
-  remember(id, state, reason);  // before the status: a crash after it must not lose the state
+                                     const std::string& reason, const PublishedPlan* plan, int pair,
+                                     bool remember_it) {
+  // Before the status: a crash after it must not lose the state.
+  if (remember_it) remember(id, state, reason);
   ffrs_msgs_msg_dds__MissionStatus_ st{};
   dds::now(&st.header.stamp.sec, &st.header.stamp.nanosec);
   st.header.frame_id = const_cast<char*>(cfg_.frame_id.c_str());

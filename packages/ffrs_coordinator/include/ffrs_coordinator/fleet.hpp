@@ -182,8 +182,10 @@ class FleetPlanner {
   /// @brief Makes `m` the pair's active mission (planned or restored); other pairs' planners
   /// see its hose from now on.
   void set_active(std::size_t pair, ActiveMission m);
-  /// @brief Frees a pair (its mission superseded); its hose is no obstacle any more.
-  void clear_active(std::size_t pair);
+  /// @brief Frees a pair (its mission superseded); its hose is no obstacle any more. With
+  /// `keep_obstacles` (its mission failed while under way) the laid hose and the shooter at its
+  /// target stay obstacles for the other pairs until the pair gets its next mission.
+  void clear_active(std::size_t pair, bool keep_obstacles = false);
 
   /// @brief Plans `request` for `pair` on the map with the zones and the other pairs'
   /// obstacles; when that fails and the obstacles are in the way, the reason names them.

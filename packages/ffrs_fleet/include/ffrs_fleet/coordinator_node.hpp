@@ -105,9 +105,10 @@ class CoordinatorNode {
   /// Publishes the outcome of a re-check (new revisions, failures).
   void apply_replans(const std::vector<coordinator::FleetPlanner::Replan>& replans);
   void publish_progress();
+  /// `remember` false (progress reports): the mission ledger (state file) is not rewritten.
   void publish_status(const std::string& id, coordinator::MissionState state,
-                      const std::string& reason, const PublishedPlan* plan = nullptr,
-                      int pair = -1);
+                      const std::string& reason, const PublishedPlan* plan = nullptr, int pair = -1,
+                      bool remember = true);
   /// Writes the plan set; "" when every write succeeded, else the first failed one and why.
   std::string publish_plan(const PairIo& io, const PublishedPlan& plan);
   void save_state();

@@ -68,6 +68,8 @@ void write_path_block(std::ostringstream& os, const char* name, const Path& p) {
   for (const Pose2D& q : p) os << hex(q.x) << ' ' << hex(q.y) << ' ' << hex(q.yaw) << '\n';
 }
 
+constexpr double kMaxCoordinate = 1e6;  // [m]
+
 bool read_double(std::istream& is, double* v) {
   std::string t;
   if (!(is >> t)) return false;
@@ -171,7 +173,9 @@ bool read_plan_body(std::istream& f, bool v1, PublishedPlan& p, std::string* why
     out->reserve(std::min<std::size_t>(n, 4096));
     for (std::size_t i = 0; i < n; ++i) {
       Pose2D q;
-      if (!read_double(f, &q.x) || !read_double(f, &q.y) || !read_double(f, &q.yaw))
+      // Positions within 1000 km: beyond, a map cell index would not fit an int.
+      if (!read_double(f, &q.x) || !read_double(f, &q.y) || !read_double(f, &q.yaw) ||
+          std::abs(q.x) > kMaxCoordinate || std::abs(q.y) > kMaxCoordinate)
         return fail(std::string("bad pose in path ") + name);
       out->push_back(q);
     }

@@ -191,6 +191,18 @@ TEST(StateStore, CorruptFilesAreCleanErrors) {
     EXPECT_FALSE(ff::load_published_plan(path, &err)) << c.to;
     EXPECT_NE(err.find(c.says), std::string::npos) << c.to << ": " << err;
   }
+  {  // a position far off any map: its cell index would not fit an int
+    std::string text = full;
+    const std::string head = "path shooter 5\n";
+    const auto at = text.find(head);
+    ASSERT_NE(at, std::string::npos);
+    const auto x = at + head.size();
+    text.replace(x, text.find(' ', x) - x, "1e300");
+    write_all(path, text);
+    err.clear();
+    EXPECT_FALSE(ff::load_published_plan(path, &err));
+    EXPECT_NE(err.find("bad pose in path shooter"), std::string::npos) << err;
+  }
   write_all(path, std::string("\0\x01\x02garbage", 10));
   EXPECT_FALSE(ff::load_published_plan(path, &err));
   std::remove(path.c_str());

@@ -211,9 +211,17 @@ void CoordinatorNode::remember(const std::string& id, MissionState state,
   if (it == ledger_.end()) {
     it = ledger_.emplace(id, MissionRecord{id, state, false, reason}).first;
     ledger_order_.push_back(id);
-    while (ledger_order_.size() > static_cast<std::size_t>(cfg_.mission_retention)) {
-      if (pair_of_mission(ledger_order_.front()) < 0) ledger_.erase(ledger_order_.front());
+    // The oldest records go; a pair's current mission is kept (moved to the end), so that it
+    // stays in the ledger that is saved.
+    for (std::size_t turns = ledger_order_.size();
+         ledger_order_.size() > static_cast<std::size_t>(cfg_.mission_retention) && turns > 0;
+         --turns) {
+      std::string oldest = std::move(ledger_order_.front());
       ledger_order_.pop_front();
+      if (pair_of_mission(oldest) < 0)
+        ledger_.erase(oldest);
+      else
+        ledger_order_.push_back(std::move(oldest));
     }
   }
   it->second.state = state;

@@ -94,6 +94,7 @@ def check(cond, msg):
     print(("ok: " if cond else "FAIL: ") + msg, flush=True)
     if not cond:
         FAILURES.append(msg)
+    return cond
 
 
 class Procs:

@@ -20,16 +20,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from test_faults import block_rect, read_map, write_map  # noqa: E402  (the map helpers)
-
-FAILURES = []
-
-
-def check(cond, msg):
-    print(("ok: " if cond else "FAIL: ") + msg, flush=True)
-    if not cond:
-        FAILURES.append(msg)
-    return cond
+from test_faults import FAILURES, block_rect, check, read_map, write_map  # noqa: E402
 
 
 def load_csv(path):

@@ -10,14 +10,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from test_bridge import EXPECTED_TOPICS  # noqa: E402
-
-FAILURES = []
-
-
-def check(cond, msg):
-    print(("ok: " if cond else "FAIL: ") + msg, flush=True)
-    if not cond:
-        FAILURES.append(msg)
+from test_faults import FAILURES, check  # noqa: E402
 
 
 def panels(node):

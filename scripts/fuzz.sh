@@ -41,11 +41,13 @@ if [ -z "${FFRS_FUZZ_SKIP_BUILD:-}" ]; then
   # Libraries: sanitizers plus the coverage instrumentation libFuzzer follows (fuzzer-no-link);
   # the fuzz executables add -fsanitize=fuzzer themselves (FFRS_FUZZ=ON).
   FLAGS="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined"
-  FLAGS="$FLAGS -fno-omit-frame-pointer -O1 -g"
+  # Line tables only: symbolized reports without full debug information; no test executables.
+  FLAGS="$FLAGS -fno-omit-frame-pointer -O1 -gline-tables-only"
   CC=clang-14 CXX=clang++-14 colcon --log-base log-fuzz build --base-paths packages test \
     --build-base build-fuzz --install-base install-fuzz --packages-up-to ffrs_fuzz \
     --parallel-workers 1 --event-handlers console_cohesion- \
-    --cmake-args -DCMAKE_BUILD_TYPE=Debug -DFFRS_FUZZ=ON "-DCMAKE_CXX_FLAGS=$FLAGS" \
+    --cmake-args -DCMAKE_BUILD_TYPE=Debug -DFFRS_FUZZ=ON -DBUILD_TESTING=OFF "-DCMAKE_CXX_FLAGS=$FLAGS" \
+    -DCMAKE_CXX_FLAGS_DEBUG= -DCMAKE_C_FLAGS_DEBUG= \
     "-DCMAKE_C_FLAGS=$FLAGS" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
     "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined"
 fi

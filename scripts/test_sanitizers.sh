@@ -5,10 +5,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 export MAKEFLAGS="-j${FFRS_JOBS:-2}"
-FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g"
+# -g1: line tables for the reports' stack traces, without full debug information (a quarter less
+# compile time, much smaller objects); CMAKE_*_FLAGS_DEBUG emptied so that Debug adds no -g.
+FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g1"
 colcon --log-base log-asan build --base-paths packages test --build-base build-asan \
   --install-base install-asan --parallel-workers 1 --event-handlers console_cohesion- \
   --cmake-args -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS=$FLAGS" "-DCMAKE_C_FLAGS=$FLAGS" \
+  -DCMAKE_CXX_FLAGS_DEBUG= -DCMAKE_C_FLAGS_DEBUG= \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
   "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined"
 # new_delete_type_mismatch=0: Debian's libfastrtps 2.9 itself deletes its StatisticsWriterImpl

@@ -24,7 +24,7 @@ if(FFRS_FUZZ)
     message(FATAL_ERROR "ffrs_fuzz: FFRS_FUZZ=ON needs clang (CC=clang CXX=clang++)")
   endif()
   set(FFRS_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-      -fno-omit-frame-pointer -g)
+      -fno-omit-frame-pointer -gline-tables-only)
 endif()
 
 # name -> extra libraries

@@ -261,12 +261,17 @@ int main(int argc, char** argv) {
                   p.timing.shooter_ms, p.timing.hose_ms, p.timing.map_ms, p.timing.rollback_ms,
                   p.timing.core_plans);
     if (list && fr)
-      for (const FireCandidate& c : fr->candidates)
+      for (std::size_t k = 0; k < fr->candidates.size(); ++k) {
+        const FireCandidate& c = fr->candidates[k];
         if (c.verdict == CandidateVerdict::kChosen || c.verdict == CandidateVerdict::kQualified ||
-            c.verdict == CandidateVerdict::kMissionFailed)
-          std::printf("    cand %-14s bound %7.1f J %7.1f  (%.1f, %.1f, %.0f deg) %s\n",
-                      to_string(c.verdict), c.bound, c.objective, c.pose.x, c.pose.y,
-                      c.pose.yaw * 180 / kPi, c.reason.substr(0, 100).c_str());
+            c.verdict == CandidateVerdict::kMissionFailed || c.verdict == CandidateVerdict::kWorse)
+          std::printf(
+              "    cand %-14s bound %7.1f J %7.1f  (%.1f, %.1f, %.0f deg) #%zu %.1f ms approach "
+              "%.1f rollback %.1f %s\n",
+              to_string(c.verdict), c.bound, c.objective, c.pose.x, c.pose.y,
+              c.pose.yaw * 180 / kPi, k, c.plan_ms, c.approach_time, c.rollback_time,
+              c.reason.substr(0, 100).c_str());
+      }
     if (js) {
       const Fire& f = *r.fire;
       js << (m ? ",\n" : "") << "{\"id\":" << quoted(r.mission_id)

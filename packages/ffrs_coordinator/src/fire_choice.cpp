@@ -101,30 +101,6 @@ double geodesic_at(const GridMap& g, const std::vector<float>& d, Point2 p) {
   return best;
 }
 
-/// [rad] direction of the steepest descent of `d` from p over about `steps` cells: the way
-/// towards the field's source; NaN when p is unreachable or at the source.
-double descent_direction(const GridMap& g, const std::vector<float>& d, Point2 p, int steps) {
-  int i = g.cell_x(p.x), j = g.cell_y(p.y);
-  if (!g.in_bounds(i, j)) return std::nan("");
-  // Start from the best of the 3 x 3 cells (as geodesic_at()).
-  float cur = std::numeric_limits<float>::infinity();
-  for (int b = j - 1; b <= j + 1; ++b)
-    for (int a = i - 1; a <= i + 1; ++a)
-      if (g.in_bounds(a, b) && d[g.index(a, b)] < cur) cur = d[g.index(a, b)], i = a, j = b;
-  if (!std::isfinite(cur)) return std::nan("");
-  const int i0 = i, j0 = j;
-  for (int k = 0; k < steps && cur > 0; ++k) {
-    int bi = i, bj = j;
-    for (int b = j - 1; b <= j + 1; ++b)
-      for (int a = i - 1; a <= i + 1; ++a)
-        if (g.in_bounds(a, b) && d[g.index(a, b)] < d[g.index(bi, bj)]) bi = a, bj = b;
-    if (bi == i && bj == j) break;
-    i = bi, j = bj, cur = d[g.index(i, j)];
-  }
-  if (i == i0 && j == j0) return std::nan("");
-  return std::atan2(static_cast<double>(j - j0), static_cast<double>(i - i0));
-}
-
 /// True when every cell the segment a-b passes through is free (Amanatides and Woo's grid
 /// traversal; a segment through a cell corner visits both side cells).
 bool segment_cells_free(const GridMap& g, Point2 a, Point2 b) {
@@ -329,19 +305,15 @@ MissionPlan plan_fire(const MissionPlanner& outer, FireState* state, const Missi
           const double hose_lb = gw / kOctile - request.gap_max - 2.0 * grid.resolution();
           if (hose_lb + 2.0 * cf.hose_end_slack > hose_length)
             return CandidateVerdict::kUnreachable;
-          // Turning at the ends: arriving with the candidate's heading (the shooter comes along
-          // the reverse of the descent towards its start) and leaving it towards the source.
+          // The approach is at least the octile geodesic (over the straight-line factor) and
+          // the obstacle-free Dubins distance from the start. No turn at either end is added:
+          // a turn estimated from the fields' descent directions made the order no better in
+          // brute-force comparisons (fewer fires planned within the time budget).
           const double turn_r = 1.0 / cf.shooter_robot.kappa_max;
-          const double to_start = descent_direction(grid, from_shooter, {c.pose.x, c.pose.y}, 8);
-          const double to_source = descent_direction(grid, from_source, coupling, 8);
-          const double turn_in =
-              std::isfinite(to_start) ? std::abs(wrap(to_start + kPi - c.pose.yaw)) : 0.0;
-          const double turn_out =
-              std::isfinite(to_source) ? std::abs(wrap(to_source - c.pose.yaw)) : 0.0;
-          const double approach = std::max(gs / kOctile + turn_r * turn_in,
-                                           dubins_distance(request.shooter_pose, c.pose, turn_r));
-          c.bound = approach / request.shooter_speed +
-                    (std::max(0.0, hose_lb) + turn_r * turn_out) / request.hose_speed + penalty_of;
+          const double approach =
+              std::max(gs / kOctile, dubins_distance(request.shooter_pose, c.pose, turn_r));
+          c.bound = approach / request.shooter_speed + std::max(0.0, hose_lb) / request.hose_speed +
+                    penalty_of;
           rest_of = std::max(0.0, hose_lb) / request.hose_speed + penalty_of;
           return CandidateVerdict::kNotTried;
         };
@@ -359,23 +331,10 @@ MissionPlan plan_fire(const MissionPlanner& outer, FireState* state, const Missi
     if (cands[i].verdict == CandidateVerdict::kNotTried) order.push_back(i);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return cands[a].bound < cands[b].bound; });
-  // One heading per position first (the headings of a position have nearly the same bound but
-  // other positions give other routes), then the other headings, each pass by bound.
-  const std::size_t per_position = fp.heading_offsets.size();
-  {
-    std::vector<bool> position_seen(cands.size() / per_position + 1, false);
-    std::vector<std::size_t> first, later;
-    for (std::size_t i : order) {
-      const std::size_t pos = i / per_position;
-      (position_seen[pos] ? later : first).push_back(i);
-      position_seen[pos] = true;
-    }
-    order = std::move(first);
-    order.insert(order.end(), later.begin(), later.end());
-  }
   // After a candidate's mission fails, the other candidates of its bearing (the same road to
   // the fire, often the same failure) wait until the others were tried.
   std::vector<bool> bearing_failed(static_cast<std::size_t>(n_bearings), false);
+  const std::size_t per_position = fp.heading_offsets.size();
   auto bearing_of = [&](std::size_t i) {
     return (i / per_position) % static_cast<std::size_t>(n_bearings);
   };
@@ -425,7 +384,9 @@ MissionPlan plan_fire(const MissionPlanner& outer, FireState* state, const Missi
     const CancelFn inner_cancel = [&]() {
       return (cancel && cancel()) || (!first_try && !fp.exhaustive && Clock::now() >= deadline);
     };
+    const auto tc = Clock::now();
     MissionPlan p = inner.plan(sub, inner_cancel);
+    c.plan_ms = ms_since(tc);
     ++rep.full_plans;
     sum.shooter_ms += p.timing.shooter_ms;
     sum.hose_ms += p.timing.hose_ms;
@@ -462,6 +423,8 @@ MissionPlan plan_fire(const MissionPlanner& outer, FireState* state, const Missi
       continue;
     }
     c.objective = p.mission_time + penalty[idx];
+    c.approach_time = p.approach_time;
+    c.rollback_time = p.rollback_time;
     c.verdict = CandidateVerdict::kQualified;
     if (!best || c.objective < cands[static_cast<std::size_t>(best_i)].objective) {
       best = std::move(p);

@@ -141,6 +141,9 @@ struct FireCandidate {
   double flux = 0.0;           ///< [kW/m^2] at the nearest footprint point
   double bound = 0.0;          ///< [s] lower bound of the objective (static qualifiers)
   double objective = 0.0;      ///< [s] J, when planned in full and planned
+  double plan_ms = 0.0;        ///< [ms] time of its full plan (0 when not planned in full)
+  double approach_time = 0.0;  ///< [s] planned approach (both robots at the pose), when planned
+  double rollback_time = 0.0;  ///< [s] planned rollback, when planned
   std::string reason;          ///< the mission's rejection, when planned in full and rejected
 };
 

@@ -187,6 +187,7 @@ struct HybridAStar::Impl {
   int bins_x, bins_y;
   double origin_x, origin_y;
   ClearanceCost ccost;
+  bool charge = true;         // the clearance cost is charged in the current search
   Point2 zone_a{}, zone_b{};  // start and goal positions of the current search (no charge)
 
   Impl(std::shared_ptr<const MapContext> m, std::shared_ptr<const CollisionChecker> c,
@@ -435,7 +436,7 @@ struct HybridAStar::Impl {
 
   // Clearance cost per metre at a pose (0 inside the end zones or with the cost off).
   double pen(double x, double y, double c, double s) const {
-    if (!ccost.enabled()) return 0.0;
+    if (!charge || !ccost.enabled()) return 0.0;
     const double z2 = p.clearance_end_zone * p.clearance_end_zone;
     const double ax = x - zone_a.x, ay = y - zone_a.y, bx = x - zone_b.x, by = y - zone_b.y;
     if (ax * ax + ay * ay < z2 || bx * bx + by * by < z2) return 0.0;
@@ -448,7 +449,7 @@ struct HybridAStar::Impl {
   template <class Segs>
   double chain_penalty(const Pose2D& from, const Segs& segs,
                        double bound = std::numeric_limits<double>::infinity()) const {
-    if (!ccost.enabled()) return 0.0;
+    if (!charge || !ccost.enabled()) return 0.0;
     double total = 0.0;
     Pose2D q = from;
     for (const ArcSegment& sg : segs) {
@@ -843,7 +844,7 @@ struct HybridAStar::Impl {
           const Node& e = nodes[existing];
           if (e.closed || e.g <= g) continue;
         }
-        if (ccost.enabled()) {
+        if (charge && ccost.enabled()) {
           // Clearance cost at the primitive's middle and end poses.
           const auto& mid = pr.samples[(pr.samples.size() - 1) / 2];
           const double mx = base.x + c * mid.dx - s * mid.dy;
@@ -897,8 +898,24 @@ void HybridAStar::set_enclosure_model(std::shared_ptr<const CollisionChecker> ch
 
 SearchResult HybridAStar::search(const Pose2D& start, const Pose2D& goal,
                                  std::chrono::steady_clock::time_point deadline,
-                                 const CancelFn& cancel) {
+                                 const CancelFn& cancel, bool clearance_cost) {
+  struct Restore {
+    Impl* impl;
+    ~Restore() {
+      impl->charge = true;
+      impl->heur->set_clearance_charged(true);
+    }
+  } restore{impl_.get()};
+  impl_->charge = clearance_cost;
+  impl_->heur->set_clearance_charged(clearance_cost);
   return impl_->run(start, goal, deadline, cancel);
+}
+
+double HybridAStar::chain_cost(const Pose2D& from, const std::vector<ArcSegment>& segments,
+                               Point2 zone_a, Point2 zone_b) {
+  impl_->zone_a = zone_a;
+  impl_->zone_b = zone_b;
+  return total_length(segments) + impl_->chain_penalty(from, segments);
 }
 
 double total_length(const std::vector<ArcSegment>& segments) {

@@ -51,7 +51,7 @@ void ObstacleHeuristic::set_clearance_cost(double desired, double weight, double
 }
 
 float ObstacleHeuristic::cell_penalty(int idx) const {
-  if (penalty_.empty() || penalty_[idx] == 0.0f) return 0.0f;
+  if (!charging_ || penalty_.empty() || penalty_[idx] == 0.0f) return 0.0f;
   const double x = map_->grid.origin().x + (idx % w_ + 0.5) * res_;
   const double y = map_->grid.origin().y + (idx / w_ + 0.5) * res_;
   const double z2 = end_zone_ * end_zone_;
@@ -64,6 +64,7 @@ float ObstacleHeuristic::cell_penalty(int idx) const {
 void ObstacleHeuristic::reset(Point2 goal, Point2 start) {
   zone_a_ = start;
   zone_b_ = goal;
+  charging_ = charged_;
   ++gen_;
   if (gen_ == 0) {  // wrapped: invalidate everything once every 2^32 goals
     std::fill(stamp_.begin(), stamp_.end(), 0);
@@ -108,7 +109,7 @@ double ObstacleHeuristic::settle(int target) {
       if (!traversable(nidx)) continue;
       if (k >= 4 && (!traversable(j * w_ + ni) || !traversable(nj * w_ + i))) continue;
       float step = static_cast<float>(k < 4 ? res_ : kSqrt2 * res_);
-      if (!penalty_.empty()) step *= 1.0f + 0.5f * (pi + cell_penalty(nidx));
+      if (charging_ && !penalty_.empty()) step *= 1.0f + 0.5f * (pi + cell_penalty(nidx));
       const float ng = gi + step;
       if (stamp_[nidx] != gen_) {
         stamp_[nidx] = gen_;

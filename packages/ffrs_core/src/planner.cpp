@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 
+#include "ffrs_core/dubins.hpp"
 #include "ffrs_core/polyline.hpp"
 
 namespace ffrs {
@@ -141,6 +142,12 @@ bool validate(const PlannerParams& p, std::string* error) {
         p.enclosure_erosion < 0.25 * std::min(p.robot.footprint.width, p.robot.footprint.length)))
     return fail("enclosure_erosion must be in [0, a quarter of the footprint's shorter side) m");
   if (!(p.normal_share > 0 && p.normal_share <= 1)) return fail("normal_share must be in (0, 1]");
+  if (!(p.clearance_compare_gain >= 0 && p.clearance_compare_gain <= 10))
+    return fail("clearance_compare_gain must be in [0, 10]");
+  if (!(p.clearance_compare_time >= 0 && p.clearance_compare_time <= 10))
+    return fail("clearance_compare_time must be in [0, 10]");
+  if (!(p.clearance_compare_max >= 0 && p.clearance_compare_max <= 60))
+    return fail("clearance_compare_max must be in [0, 60] s");
   if (!(p.tight_step > 0 && p.tight_step <= 20)) return fail("tight_step must be in (0, 20] m");
   if (!(p.tight_heading_bins == 0 || (p.tight_heading_bins >= 8 && p.tight_heading_bins <= 1440)))
     return fail("tight_heading_bins must be 0 (the search's) or in [8, 1440]");
@@ -275,7 +282,8 @@ Path to_path(const std::vector<Point2>& pts, const Pose2D& start, const Pose2D& 
 
 SearchResult Planner::run_search(int stage, const Pose2D& start, const Pose2D& goal,
                                  std::chrono::steady_clock::time_point deadline,
-                                 const CancelFn& cancel, std::vector<ArcSegment>* segs) {
+                                 const CancelFn& cancel, std::vector<ArcSegment>* segs,
+                                 bool clearance_cost) {
   const CollisionChecker& checker = stage == 0   ? *search_checker_
                                     : stage == 1 ? *tight_checker_
                                                  : *final_checker_;
@@ -297,7 +305,7 @@ SearchResult Planner::run_search(int stage, const Pose2D& start, const Pose2D& g
       lead_out = true;
     }
   }
-  SearchResult sr = search.search(s1, g1, deadline, cancel);
+  SearchResult sr = search.search(s1, g1, deadline, cancel, clearance_cost);
   segs->clear();
   if (sr.status != SearchStatus::kOk) return sr;
   if (lead_in) segs->push_back({0.0, lead});
@@ -353,6 +361,33 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
                     clock::now() + std::chrono::duration_cast<clock::duration>(budget * f));
   };
   SearchResult sr = run_search(0, start, goal, stage_deadline(0), cancel, &segs);
+  bool plain = false;
+  if (sr.status == SearchStatus::kOk && params_.clearance_compare && params_.search.clearance > 0 &&
+      params_.search.clearance_weight > 0) {
+    // The same query without the clearance cost, kept when it is cheaper under the cost. Not
+    // tried when the path's cost is within clearance_compare_gain of the obstacle-free Dubins
+    // distance, a lower bound of every path's length and so of its cost.
+    const Point2 a{start.x, start.y}, b{goal.x, goal.y};
+    const double cost = search_->chain_cost(start, segs, a, b);
+    const double floor = dubins_distance(start, goal, 1.0 / params_.robot.kappa_max);
+    if (cost > (1.0 + params_.clearance_compare_gain) * floor) {
+      const auto now = clock::now();
+      const double first_s = std::chrono::duration<double>(now - t0).count();
+      const double allow = std::clamp(first_s * params_.clearance_compare_time, 0.005,
+                                      std::max(0.005, params_.clearance_compare_max));
+      const auto plain_deadline = std::min(
+          stage_deadline(0),
+          now + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(allow)));
+      std::vector<ArcSegment> plain_segs;
+      const SearchResult pr = run_search(0, start, goal, plain_deadline, cancel, &plain_segs,
+                                         /*clearance_cost=*/false);
+      sr.expansions += pr.expansions;
+      if (pr.status == SearchStatus::kOk && search_->chain_cost(start, plain_segs, a, b) < cost) {
+        segs = std::move(plain_segs);
+        plain = true;
+      }
+    }
+  }
   static const char* const kStageName[3] = {"", "tight retry", "final retry"};
   for (int stage = 1; stage < stages; ++stage) {
     const bool retry = sr.status == SearchStatus::kNoPath || sr.status == SearchStatus::kTimeout ||
@@ -370,6 +405,7 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
     segs = std::move(retry_segs);
   }
   r.expansions = sr.expansions;
+  r.plain_search = plain;
   r.search_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
   if (sr.status == SearchStatus::kNoPath) return done(PlanStatus::kNoPath, sr.reason);
   if (sr.status == SearchStatus::kCancelled) return done(PlanStatus::kCancelled, sr.reason);

@@ -3,9 +3,14 @@
 // room while still passing where there is none.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <memory>
+#include <string>
 
 #include "ffrs_core/clearance_cost.hpp"
+#include "ffrs_core/hybrid_astar.hpp"
+#include "ffrs_core/obstacle_heuristic.hpp"
 #include "ffrs_core/path_metrics.hpp"
 #include "ffrs_core/planner.hpp"
 #include "test_util.hpp"
@@ -118,6 +123,76 @@ TEST(SearchClearance, KeepsItsDistanceWhereThereIsRoomAndPassesWhereThereIsNone)
   const PathEvaluation e = evaluate_path(tight->grid, Footprint{}, 0.2, r.path, s2, g2);
   EXPECT_FALSE(e.erroneous);
   EXPECT_LT(e.clearance, 0.5);
+}
+
+TEST(SearchClearance, ASearchWithoutTheCostIsTheSearchWithTheCostOff) {
+  // One search object, its cost switched off for one search, against a search built without
+  // the cost; the next search with the cost is unchanged by the switch.
+  auto ctx = test::make_context(road_with_block(0));
+  auto checker = std::make_shared<CollisionChecker>(ctx, Footprint{}, 0.15);
+  SearchParams on, off;
+  off.clearance = 0.0;
+  auto h_on = std::make_shared<ObstacleHeuristic>(ctx, 0.8);
+  h_on->set_clearance_cost(on.clearance + on.clearance_soft, on.clearance_weight, 1.0,
+                           on.clearance_end_zone);
+  HybridAStar with_cost(ctx, checker, on, 0.19, 0.1, h_on);
+  HybridAStar again(ctx, checker, on, 0.19, 0.1, h_on);
+  HybridAStar without(ctx, checker, off, 0.19, 0.1, std::make_shared<ObstacleHeuristic>(ctx, 0.8));
+  const Pose2D s{20, 12.5, 0}, g{100, 12.5, 0};
+  const auto far = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  const SearchResult plain = with_cost.search(s, g, far, {}, /*clearance_cost=*/false);
+  const SearchResult ref = without.search(s, g, far);
+  const SearchResult charged = with_cost.search(s, g, far);
+  const SearchResult fresh = again.search(s, g, far);
+  for (const SearchResult* r : {&plain, &ref, &charged, &fresh})
+    ASSERT_EQ(r->status, SearchStatus::kOk) << r->reason;
+  auto same = [](const SearchResult& a, const SearchResult& b) {
+    if (a.segments.size() != b.segments.size()) return false;
+    for (std::size_t k = 0; k < a.segments.size(); ++k)
+      if (std::abs(a.segments[k].length - b.segments[k].length) > 1e-12 ||
+          std::abs(a.segments[k].kappa - b.segments[k].kappa) > 1e-12)
+        return false;
+    return true;
+  };
+  EXPECT_TRUE(same(plain, ref));
+  EXPECT_TRUE(same(charged, fresh));
+  EXPECT_FALSE(same(plain, charged));
+  // Under the cost, the plain path (past the block's corner) costs more than its length and
+  // more than the path of the search with the cost, which is longer.
+  const Point2 a{s.x, s.y}, b{g.x, g.y};
+  const double c_plain = with_cost.chain_cost(s, plain.segments, a, b);
+  const double c_charged = with_cost.chain_cost(s, charged.segments, a, b);
+  EXPECT_GT(c_plain, total_length(plain.segments) + 0.5);
+  EXPECT_LT(c_charged, c_plain);
+  EXPECT_GT(total_length(charged.segments), total_length(plain.segments));
+  // Without the cost, the cost of a chain is its length.
+  EXPECT_DOUBLE_EQ(without.chain_cost(s, plain.segments, a, b), total_length(plain.segments));
+}
+
+TEST(SearchClearance, TheComparisonKeepsThePathThatCostsLess) {
+  // Where the search with the cost found the cheaper path (around the block at a distance),
+  // the comparison with the plain search keeps it: the same path as without the comparison.
+  auto ctx = test::make_context(road_with_block(0));
+  const Pose2D s{20, 12.5, 0}, g{100, 12.5, 0};
+  PlannerParams compare, single;
+  compare.clearance_compare = true;
+  compare.clearance_compare_time = 10.0;  // no deadline from the first search's time
+  compare.clearance_compare_max = 30.0;
+  Planner pc(ctx, compare), ps(ctx, single);
+  const PlanResult rc = pc.plan(s, g), rs = ps.plan(s, g);
+  ASSERT_EQ(rc.status, PlanStatus::kOk) << rc.reason;
+  ASSERT_EQ(rs.status, PlanStatus::kOk) << rs.reason;
+  EXPECT_FALSE(rc.plain_search);
+  ASSERT_EQ(rc.path.size(), rs.path.size());
+  for (std::size_t k = 0; k < rc.path.size(); ++k) {
+    EXPECT_DOUBLE_EQ(rc.path[k].x, rs.path[k].x);
+    EXPECT_DOUBLE_EQ(rc.path[k].y, rs.path[k].y);
+  }
+  EXPECT_GT(rc.expansions, rs.expansions);  // the plain search ran
+  // A bad setting is named.
+  PlannerParams bad = compare;
+  bad.clearance_compare_time = -1.0;
+  EXPECT_NE(Planner(ctx, bad).plan(s, g).reason.find("clearance_compare_time"), std::string::npos);
 }
 
 }  // namespace

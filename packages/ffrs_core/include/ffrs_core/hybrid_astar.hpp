@@ -135,8 +135,17 @@ class HybridAStar {
   HybridAStar& operator=(const HybridAStar&) = delete;
 
   /// Searches from `start` to the exact `goal`; both must already be collision-free.
+  /// `clearance_cost` false: this search ignores the soft clearance cost (length alone, as with
+  /// `clearance` 0), on its primitives, shots, shortcuts and 2-D heuristic.
   SearchResult search(const Pose2D& start, const Pose2D& goal,
-                      std::chrono::steady_clock::time_point deadline, const CancelFn& cancel = {});
+                      std::chrono::steady_clock::time_point deadline, const CancelFn& cancel = {},
+                      bool clearance_cost = true);
+
+  /// [m] Cost of a segment chain from `from` under this search's cost: its length plus the
+  /// clearance cost (clearance_cost.hpp, 0 within clearance_end_zone of `zone_a` and `zone_b`,
+  /// the query's start and goal), charged as on the search's primitives.
+  double chain_cost(const Pose2D& from, const std::vector<ArcSegment>& segments, Point2 zone_a,
+                    Point2 zone_b);
 
  private:
   struct Impl;

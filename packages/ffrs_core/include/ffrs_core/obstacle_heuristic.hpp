@@ -60,6 +60,9 @@ class ObstacleHeuristic {
   /// footprint beside an obstacle). Cells within `end_zone` [m] of the start or the goal are not
   /// charged, as in the search. Takes effect at the next reset(); desired 0 turns it off.
   void set_clearance_cost(double desired, double weight, double lateral, double end_zone);
+  /// Charges the clearance cost set above (true, the default) or not; takes effect at the next
+  /// reset() (a search without the cost, see HybridAStar::search).
+  void set_clearance_charged(bool on) { charged_ = on; }
 
  private:
   double settle(int idx);  // resumes the search until idx is closed
@@ -88,6 +91,8 @@ class ObstacleHeuristic {
   };
   std::vector<Item> open_;
   std::vector<float> penalty_;  // per heuristic cell; empty: no clearance cost
+  bool charged_ = true;         // penalty_ charged (set_clearance_charged)
+  bool charging_ = true;        // charged_ as of the last reset()
   double end_zone_ = 0.0;       // [m]
   Point2 zone_a_{}, zone_b_{};  // start and goal of the current query
   float cell_penalty(int idx) const;

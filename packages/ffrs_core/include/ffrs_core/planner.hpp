@@ -70,6 +70,20 @@ struct PlannerParams {
   /// (a passage blocked only by the margin would otherwise let the normal search flood the map
   /// until the whole budget is gone).
   double normal_share = 0.5;
+  /// With the clearance cost on (search.clearance and clearance_weight > 0): after the normal
+  /// search succeeds, search once more without the cost and keep that path when it costs less
+  /// under the cost (length plus clearance cost, as the search charges it). The search with the
+  /// cost is weighted and turns greedy on hard queries, so its path is not always the cheaper
+  /// one: it can take a long detour that keeps no more distance. Skipped when the path's cost
+  /// is within `clearance_compare_gain` of the obstacle-free Dubins distance (no path can be
+  /// cheaper by more); the second search may run for `clearance_compare_time` times the first
+  /// one's time, at least 5 ms and at most `clearance_compare_max` [s]. Off by default: it
+  /// shortens paths at low clearance weights, at the price of the second search's time
+  /// (docs/benchmarks.md).
+  bool clearance_compare = false;
+  double clearance_compare_gain = 0.02;
+  double clearance_compare_time = 1.0;
+  double clearance_compare_max = 1.0;  ///< [s]
   double tight_kappa_margin = 0.01;
   double tight_margin = 0.1;  ///< [m]
   double tight_step = 1.0;    ///< [m]
@@ -103,6 +117,8 @@ struct PlanResult {
   double smooth_ms = 0.0;
   double total_ms = 0.0;
   double length = 0.0;  ///< [m]
+  /// The path comes from the search without the clearance cost (clearance_compare).
+  bool plain_search = false;
 };
 
 /// @brief Plans on one map. Reuses its buffers: one instance per thread; the MapContext may be
@@ -129,7 +145,7 @@ class Planner {
   /// stage 0: normal search, 1: tight retry, 2: final retry.
   SearchResult run_search(int stage, const Pose2D& start, const Pose2D& goal,
                           std::chrono::steady_clock::time_point deadline, const CancelFn& cancel,
-                          std::vector<ArcSegment>* segments);
+                          std::vector<ArcSegment>* segments, bool clearance_cost = true);
 
   std::shared_ptr<const MapContext> map_;
   PlannerParams params_;

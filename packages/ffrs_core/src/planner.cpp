@@ -382,7 +382,11 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
       const SearchResult pr = run_search(0, start, goal, plain_deadline, cancel, &plain_segs,
                                          /*clearance_cost=*/false);
       sr.expansions += pr.expansions;
-      if (pr.status == SearchStatus::kOk && search_->chain_cost(start, plain_segs, a, b) < cost) {
+      if (pr.status == SearchStatus::kCancelled) {
+        sr.status = SearchStatus::kCancelled;
+        sr.reason = pr.reason;
+      } else if (pr.status == SearchStatus::kOk &&
+                 search_->chain_cost(start, plain_segs, a, b) < cost) {
         segs = std::move(plain_segs);
         plain = true;
       }

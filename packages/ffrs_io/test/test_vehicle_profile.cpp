@@ -47,6 +47,27 @@ TEST(VehicleProfile, BenchmarkProfilesLoad) {
   EXPECT_DOUBLE_EQ(thorough.params.search.xy_resolution, 0.5);
   EXPECT_DOUBLE_EQ(thorough.params.search.time_budget, 30.0);
   EXPECT_LT(thorough.params.search.step, near.params.search.step);
+  VehicleProfile shorter;
+  ASSERT_TRUE(load_vehicle_profile(profile_path("../bench/short_detours"), &shorter, &err)) << err;
+  EXPECT_TRUE(shorter.params.clearance_compare);
+  EXPECT_FALSE(ffrs::PlannerParams{}.clearance_compare);
+  EXPECT_DOUBLE_EQ(shorter.params.search.clearance_weight, 0.75);
+}
+
+TEST(VehicleProfile, ClearanceCompareKeysAreRead) {
+  VehicleProfile v;
+  std::string err;
+  ASSERT_TRUE(
+      parse_vehicle_profile("planner: {clearance_compare: true, clearance_compare_gain: "
+                            "0.05, clearance_compare_time: 2, clearance_compare_max: 0.3}\n",
+                            &v, &err))
+      << err;
+  EXPECT_TRUE(v.params.clearance_compare);
+  EXPECT_DOUBLE_EQ(v.params.clearance_compare_gain, 0.05);
+  EXPECT_DOUBLE_EQ(v.params.clearance_compare_time, 2.0);
+  EXPECT_DOUBLE_EQ(v.params.clearance_compare_max, 0.3);
+  EXPECT_FALSE(parse_vehicle_profile("planner: {clearance_compare_time: -1}\n", &v, &err));
+  EXPECT_NE(err.find("clearance_compare_time"), std::string::npos) << err;
 }
 
 TEST(VehicleProfile, OmittedKeysKeepTheStartingValues) {

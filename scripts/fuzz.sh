@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes ffrs with libFuzzer: builds ffrs_fuzz and what it depends on with clang, AddressSanitizer,
 # UndefinedBehaviorSanitizer and coverage instrumentation (build-fuzz/, install-fuzz/, log-fuzz/),
-# then runs every fuzz target for SECONDS (default 60) on a copy of its seed corpus
+# then runs every fuzz target for SECONDS (default 60; two targets at a time on a machine with
+# two or more cores) on a copy of its seed corpus
 # (test/fuzz/<target>/; new inputs go to build-fuzz/fuzz-work/<target>/, never into the repo).
 # Exits non-zero when any target crashes, leaks, runs out of memory or hangs (one input over
 # 10 s), and prints which, with the reproducer; ends with a table of executions and coverage.
@@ -59,19 +60,10 @@ export ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 BIN="$ROOT/install-fuzz/ffrs_fuzz/lib/ffrs_fuzz"
 WORK="$ROOT/build-fuzz/fuzz-work"
-rows=()
-failed=()
-for t in $TARGETS; do
-  exe="$BIN/fuzz_$t"
-  if [ ! -x "$exe" ]; then
-    echo "fuzz: no fuzzer $exe (build failed or unknown target '$t')" >&2
-    exit 2
-  fi
-  dir="$WORK/$t"
-  rm -rf "$dir"
-  mkdir -p "$dir/corpus" "$dir/artifacts"
-  cp -r "$ROOT/test/fuzz/$t/." "$dir/corpus/"
-  log="$dir/fuzz.log"
+# One target: fuzz it, then write its table row to $dir/row and its result to $dir/result.
+fuzz_one() {
+  local t=$1 exe="$BIN/fuzz_$1" dir="$WORK/$1"
+  local log="$dir/fuzz.log" rc execs speed cov ft corp result
   echo "fuzz: $t for ${SECONDS_PER_TARGET} s (log $log)"
   set +e
   "$exe" -max_total_time="$SECONDS_PER_TARGET" -timeout=10 -rss_limit_mb=2048 \
@@ -91,13 +83,44 @@ for t in $TARGETS; do
     elif grep -q 'out-of-memory\|ERROR: libFuzzer: out-of-memory\|malloc(.*) exceeds' "$log"; then result=oom
     else result=crash
     fi
-    failed+=("$t")
-    echo "fuzz: $t FAILED ($result, exit $rc); reproducer(s):" >&2
-    ls "$dir/artifacts" | sed "s|^|  $dir/artifacts/|" >&2
-    grep -m3 'SUMMARY\|FFRS_FUZZ_CHECK\|ERROR:' "$log" | sed 's/^/  /' >&2 || true
+    {
+      echo "fuzz: $t FAILED ($result, exit $rc); reproducer(s):"
+      ls "$dir/artifacts" | sed "s|^|  $dir/artifacts/|"
+      grep -m3 'SUMMARY\|FFRS_FUZZ_CHECK\|ERROR:' "$log" | sed 's/^/  /' || true
+    } >&2
   fi
-  rows+=("$(printf '%-16s %-6s %12s %9s %7s %7s %7s' "$t" "$result" "${execs:--}" "${speed:--}" \
-    "${cov:--}" "${ft:--}" "$corp")")
+  printf '%-16s %-6s %12s %9s %7s %7s %7s\n' "$t" "$result" "${execs:--}" "${speed:--}" \
+    "${cov:--}" "${ft:--}" "$corp" >"$dir/row"
+  echo "$result" >"$dir/result"
+}
+
+for t in $TARGETS; do
+  if [ ! -x "$BIN/fuzz_$t" ]; then
+    echo "fuzz: no fuzzer $BIN/fuzz_$t (build failed or unknown target '$t')" >&2
+    exit 2
+  fi
+  dir="$WORK/$t"
+  rm -rf "$dir"
+  mkdir -p "$dir/corpus" "$dir/artifacts"
+  cp -r "$ROOT/test/fuzz/$t/." "$dir/corpus/"
+done
+# FFRS_FUZZ_JOBS targets at a time (default: one per core, at most 2), each for the full time.
+JOBS=${FFRS_FUZZ_JOBS:-$(( $(nproc) < 2 ? 1 : 2 ))}
+running=0
+for t in $TARGETS; do
+  if [ "$running" -ge "$JOBS" ]; then
+    wait -n || true
+    running=$((running - 1))
+  fi
+  fuzz_one "$t" &
+  running=$((running + 1))
+done
+wait
+rows=()
+failed=()
+for t in $TARGETS; do
+  rows+=("$(cat "$WORK/$t/row" 2>/dev/null || echo "$t (no result)")")
+  [ "$(cat "$WORK/$t/result" 2>/dev/null)" = ok ] || failed+=("$t")
 done
 
 echo

@@ -132,6 +132,49 @@ bool segment_cells_free(const GridMap& g, Point2 a, Point2 b) {
   return true;
 }
 
+/// [m] Length of the shortest forward path of turning radius `r` from pose `p` to the point
+/// `t`, end heading free: an arc on the turning circle of either side, then the tangent line
+/// (the shortest such path when `t` lies outside that circle); +inf when `t` lies inside both.
+double arc_line_to_point(const Pose2D& p, Point2 t, double r) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const double side : {1.0, -1.0}) {  // left (counter-clockwise), right
+    const double cx = p.x - side * r * std::sin(p.yaw), cy = p.y + side * r * std::cos(p.yaw);
+    const double dx = t.x - cx, dy = t.y - cy, d2 = dx * dx + dy * dy;
+    if (d2 < r * r) continue;
+    const double line = std::sqrt(d2 - r * r);
+    const double from = std::atan2(p.y - cy, p.x - cx);
+    const double to = std::atan2(dy, dx) - side * std::atan2(line, r);  // tangent point
+    double arc = side * (to - from);
+    arc -= 2.0 * kPi * std::floor(arc / (2.0 * kPi));
+    best = std::min(best, r * arc + line);
+  }
+  return best;
+}
+
+/**
+ * [m] Estimated shortest laid hose from the coupling to the water source, obstacles ignored:
+ * the hose leaves the coupling within `max_angle` of straight back (`back_yaw`) and bends no
+ * tighter than radius `r` (hose.hpp), so it is at least the shortest forward path of that
+ * radius from the coupling, over start headings sampled every 15 deg of that range, to the
+ * source: an arc and its tangent, and within 3 r of the source also two arcs (Dubins paths
+ * over end headings sampled every 15 deg). With the source a few metres ahead of the shooter
+ * the hose has to loop round.
+ */
+double hose_curve(Point2 coupling, double back_yaw, double max_angle, Point2 source, double r) {
+  const int n = std::max(1, static_cast<int>(std::ceil(2.0 * max_angle / (kPi / 12))));
+  // Beyond 3 r an arc and its tangent are the shortest path to a point (the end heading free).
+  const bool near = std::hypot(source.x - coupling.x, source.y - coupling.y) < 3.0 * r;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= n; ++k) {
+    const Pose2D p{coupling.x, coupling.y, back_yaw - max_angle + 2.0 * max_angle * k / n};
+    best = std::min(best, arc_line_to_point(p, source, r));
+    if (near)  // two arcs can be shorter there: Dubins paths over sampled end headings
+      for (int e = 0; e < 24; ++e)
+        best = std::min(best, dubins_distance(p, {source.x, source.y, 2.0 * kPi * e / 24}, r));
+  }
+  return best;
+}
+
 bool same_fire(const Fire& a, const Fire& b) {
   return a.center.x == b.center.x && a.center.y == b.center.y && a.radius == b.radius &&
          a.heat_release_rate == b.heat_release_rate;
@@ -312,8 +355,17 @@ MissionPlan plan_fire(const MissionPlanner& outer, FireState* state, const Missi
           const double turn_r = 1.0 / cf.shooter_robot.kappa_max;
           const double approach =
               std::max(gs / kOctile, dubins_distance(request.shooter_pose, c.pose, turn_r));
+          // The hose's own turn-around: what its shortest curve to the source exceeds the
+          // straight line by (a source just ahead of the shooter costs a loop; an estimate, so
+          // not part of `rest`, which bounds the approach of a plan from above).
+          const double straight =
+              std::hypot(request.water_source.x - coupling.x, request.water_source.y - coupling.y);
+          const double loop = hose_curve(coupling, wrap(yaw + kPi), cf.hose.coupling_max_angle,
+                                         request.water_source, 1.0 / cf.hose.kappa_max) -
+                              straight;
           c.bound = approach / request.shooter_speed + std::max(0.0, hose_lb) / request.hose_speed +
-                    penalty_of;
+                    penalty_of +
+                    (std::isfinite(loop) ? std::max(0.0, loop) : 0.0) / request.hose_speed;
           rest_of = std::max(0.0, hose_lb) / request.hose_speed + penalty_of;
           return CandidateVerdict::kNotTried;
         };

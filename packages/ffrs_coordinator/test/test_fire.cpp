@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "ffrs_coordinator/geometry.hpp"
 #include "ffrs_coordinator/mission_planner.hpp"
+#include "ffrs_core/dubins.hpp"
 
 namespace fc = ffrs::coordinator;
 using ffrs::GridMap;
@@ -285,6 +287,51 @@ TEST(FireMission, HazardZonesKeepEveryRouteOut) {
                 z.radius);
   for (const Pose2D& h : p.laid_hose.points)
     EXPECT_GE(std::hypot(h.x - z.center.x, h.y - z.center.y), z.radius);
+}
+
+// A water source a few metres ahead of a shooting pose costs the hose a loop: it leaves the
+// coupling within 90 deg of straight back and bends no tighter than 5 m. The pose's estimate
+// grows by that loop (the shortest such curve, recomputed here from Dubins paths sampled every
+// 0.5 deg of start and 2 deg of end heading, less the straight line), while a source as far
+// straight behind it adds nothing; everything else in the two estimates is the same.
+TEST(FireMission, ASourceAheadOfThePoseCostsTheHoseALoop) {
+  auto map = yard(tank);
+  fc::MissionPlannerConfig cf;
+  cf.fire.max_full_plans = 1;
+  fc::MissionPlanner mp(map, cf);
+  // The candidate due west of the tank on the first ring, facing it: cannon 10 m from the edge.
+  const double edge_x = kFx - kFr - cf.fire.range_min;
+  const Pose2D pose{edge_x - cf.fire.cannon_offset, kFy, 0.0};
+  const Point2 coupling{pose.x - cf.shooter_robot.footprint.rear_overhang, kFy};
+  const double d = 8.0;  // [m] source to coupling
+  auto bound_with_source = [&](double x) {
+    fc::MissionRequest req = fire_mission();
+    req.fire->heat_release_rate = 3000.0;  // zones no larger than the tank
+    req.water_source = {x, kFy};
+    const fc::MissionPlan p = mp.plan(req);
+    EXPECT_TRUE(p.fire) << p.reason;
+    if (!p.fire) return 0.0;
+    for (const fc::FireCandidate& c : p.fire->candidates)
+      if (std::hypot(c.pose.x - pose.x, c.pose.y - pose.y) < 1e-6 &&
+          std::abs(std::remainder(c.pose.yaw - pose.yaw, 2 * kPi)) < 1e-6) {
+        EXPECT_GT(c.bound, 0.0) << "verdict " << fc::to_string(c.verdict);
+        return c.bound;
+      }
+    ADD_FAILURE() << "no candidate at the pose";
+    return 0.0;
+  };
+  const double ahead = bound_with_source(coupling.x + d);
+  const double behind = bound_with_source(coupling.x - d);
+  const double r = 1.0 / cf.hose.kappa_max;
+  double curve = std::numeric_limits<double>::infinity();
+  for (double a = -90.0; a <= 90.0; a += 0.5)
+    for (double e = 0.0; e < 360.0; e += 2.0)
+      curve = std::min(curve, ffrs::dubins_distance({coupling.x, coupling.y, kPi + a * kPi / 180},
+                                                    {coupling.x + d, kFy, e * kPi / 180}, r));
+  const double loop = (curve - d) / fire_mission().hose_speed;
+  EXPECT_GT(loop, 10.0);
+  EXPECT_GE(ahead - behind, loop - 1e-6);  // sampled every 15 deg: never below the least
+  EXPECT_LE(ahead - behind, loop + 0.5);
 }
 
 TEST(FireMission, ChosenPoseWithinFivePercentOfBruteForce) {

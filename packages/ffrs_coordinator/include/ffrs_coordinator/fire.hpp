@@ -96,7 +96,7 @@ struct FireParams {
   /// passed since the mission started.
   double improve_time_budget = 0.15;
   /// Plan every statically qualifying candidate in full (brute force; for tests and
-  /// benchmarks), instead of best-first by a lower bound of the objective.
+  /// benchmarks), instead of best-first by the estimate of the objective.
   bool exhaustive = false;
 };
 
@@ -139,7 +139,9 @@ struct FireCandidate {
   CandidateVerdict verdict = CandidateVerdict::kNotTried;
   double edge_distance = 0.0;  ///< [m] cannon to the fire's edge
   double flux = 0.0;           ///< [kW/m^2] at the nearest footprint point
-  double bound = 0.0;          ///< [s] lower bound of the objective (static qualifiers)
+  /// [s] estimate of the objective (static qualifiers): the routes' octile and Dubins floors,
+  /// the heat and wind terms and the hose's turn-around (docs/fire_missions.md)
+  double bound = 0.0;
   double objective = 0.0;      ///< [s] J, when planned in full and planned
   double plan_ms = 0.0;        ///< [ms] time of its full plan (0 when not planned in full)
   double approach_time = 0.0;  ///< [s] planned approach (both robots at the pose), when planned

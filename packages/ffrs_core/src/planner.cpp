@@ -144,6 +144,8 @@ bool validate(const PlannerParams& p, std::string* error) {
   if (!(p.normal_share > 0 && p.normal_share <= 1)) return fail("normal_share must be in (0, 1]");
   if (!(p.clearance_compare_gain >= 0 && p.clearance_compare_gain <= 10))
     return fail("clearance_compare_gain must be in [0, 10]");
+  if (!(p.clearance_compare_density >= 0 && p.clearance_compare_density <= 1e6))
+    return fail("clearance_compare_density must be in [0, 1e6] 1/m");
   if (!(p.clearance_compare_time >= 0 && p.clearance_compare_time <= 10))
     return fail("clearance_compare_time must be in [0, 10]");
   if (!(p.clearance_compare_max >= 0 && p.clearance_compare_max <= 60))
@@ -370,7 +372,8 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
     const Point2 a{start.x, start.y}, b{goal.x, goal.y};
     const double cost = search_->chain_cost(start, segs, a, b);
     const double floor = dubins_distance(start, goal, 1.0 / params_.robot.kappa_max);
-    if (cost > (1.0 + params_.clearance_compare_gain) * floor) {
+    if (cost > (1.0 + params_.clearance_compare_gain) * floor &&
+        static_cast<double>(sr.expansions) >= params_.clearance_compare_density * cost) {
       const auto now = clock::now();
       const double first_s = std::chrono::duration<double>(now - t0).count();
       const double allow = std::clamp(first_s * params_.clearance_compare_time, 0.005,

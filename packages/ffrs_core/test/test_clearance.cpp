@@ -189,10 +189,25 @@ TEST(SearchClearance, TheComparisonKeepsThePathThatCostsLess) {
     EXPECT_DOUBLE_EQ(rc.path[k].y, rs.path[k].y);
   }
   EXPECT_GT(rc.expansions, rs.expansions);  // the plain search ran
+  // A first search that expanded fewer states per metre of its cost than the density is not
+  // compared: the same expansions as the single search.
+  PlannerParams dense = compare;
+  dense.clearance_compare_density = 1e6;
+  const PlanResult rd = Planner(ctx, dense).plan(s, g);
+  ASSERT_EQ(rd.status, PlanStatus::kOk) << rd.reason;
+  EXPECT_EQ(rd.expansions, rs.expansions);
+  EXPECT_FALSE(rd.plain_search);
+  dense.clearance_compare_density = 0.5 * static_cast<double>(rs.expansions) / 100.0;
+  // The path costs less than 200 m, so half its expansions per 100 m is a density it exceeds.
+  EXPECT_GT(Planner(ctx, dense).plan(s, g).expansions, rs.expansions);
   // A bad setting is named.
   PlannerParams bad = compare;
   bad.clearance_compare_time = -1.0;
   EXPECT_NE(Planner(ctx, bad).plan(s, g).reason.find("clearance_compare_time"), std::string::npos);
+  bad = compare;
+  bad.clearance_compare_density = -1.0;
+  EXPECT_NE(Planner(ctx, bad).plan(s, g).reason.find("clearance_compare_density"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -65,6 +65,7 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"tight_retry", boolean(&p.tight_retry)},
              {"normal_share", number(&p.normal_share)},
              {"clearance_compare", boolean(&p.clearance_compare)},
+             {"clearance_compare_density", number(&p.clearance_compare_density)},
              {"clearance_compare_gain", number(&p.clearance_compare_gain)},
              {"clearance_compare_time", number(&p.clearance_compare_time)},
              {"clearance_compare_max", number(&p.clearance_compare_max)},

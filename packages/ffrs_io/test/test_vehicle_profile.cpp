@@ -51,7 +51,9 @@ TEST(VehicleProfile, BenchmarkProfilesLoad) {
   ASSERT_TRUE(load_vehicle_profile(profile_path("../bench/short_detours"), &shorter, &err)) << err;
   EXPECT_TRUE(shorter.params.clearance_compare);
   EXPECT_FALSE(ffrs::PlannerParams{}.clearance_compare);
-  EXPECT_DOUBLE_EQ(shorter.params.search.clearance_weight, 0.75);
+  EXPECT_DOUBLE_EQ(shorter.params.search.clearance_weight, 1.0);
+  EXPECT_DOUBLE_EQ(shorter.params.clearance_compare_density, 40.0);
+  EXPECT_DOUBLE_EQ(ffrs::PlannerParams{}.clearance_compare_density, 0.0);
 }
 
 TEST(VehicleProfile, ClearanceCompareKeysAreRead) {
@@ -59,13 +61,15 @@ TEST(VehicleProfile, ClearanceCompareKeysAreRead) {
   std::string err;
   ASSERT_TRUE(
       parse_vehicle_profile("planner: {clearance_compare: true, clearance_compare_gain: "
-                            "0.05, clearance_compare_time: 2, clearance_compare_max: 0.3}\n",
+                            "0.05, clearance_compare_time: 2, clearance_compare_max: 0.3, "
+                            "clearance_compare_density: 40}\n",
                             &v, &err))
       << err;
   EXPECT_TRUE(v.params.clearance_compare);
   EXPECT_DOUBLE_EQ(v.params.clearance_compare_gain, 0.05);
   EXPECT_DOUBLE_EQ(v.params.clearance_compare_time, 2.0);
   EXPECT_DOUBLE_EQ(v.params.clearance_compare_max, 0.3);
+  EXPECT_DOUBLE_EQ(v.params.clearance_compare_density, 40.0);
   EXPECT_FALSE(parse_vehicle_profile("planner: {clearance_compare_time: -1}\n", &v, &err));
   EXPECT_NE(err.find("clearance_compare_time"), std::string::npos) << err;
 }

@@ -77,10 +77,15 @@ struct PlannerParams {
   /// one: it can take a long detour that keeps no more distance. Skipped when the path's cost
   /// is within `clearance_compare_gain` of the obstacle-free Dubins distance (no path can be
   /// cheaper by more); the second search may run for `clearance_compare_time` times the first
-  /// one's time, at least 5 ms and at most `clearance_compare_max` [s]. Off by default: it
-  /// shortens paths at low clearance weights, at the price of the second search's time
-  /// (docs/benchmarks.md).
+  /// one's time, at least 5 ms and at most `clearance_compare_max` [s]. Also skipped when the
+  /// first search expanded fewer than `clearance_compare_density` states per metre of its
+  /// path's cost [1/m]: a search that found its way easily stays close to the best path under
+  /// its cost (on public-congested 13 of the 15 paths the comparison kept came from searches of
+  /// more than 50 expansions per metre, while half of all searches there expand fewer than 19).
+  /// Off by default: it shortens paths at low clearance weights, at the price of the second
+  /// search's time (docs/benchmarks.md).
   bool clearance_compare = false;
+  double clearance_compare_density = 0.0;  ///< [1/m]
   double clearance_compare_gain = 0.02;
   double clearance_compare_time = 1.0;
   double clearance_compare_max = 1.0;  ///< [s]

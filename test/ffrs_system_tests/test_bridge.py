@@ -224,6 +224,7 @@ def part_fire(a, prefix, port):
     r = subprocess.run([os.path.join(a.fleet_bin, "ffrs_mission"), "--domain", a.dom, "--prefix",
                         prefix, "--timeout", "60", "--id", "bridge-first",
                         "--shooter-pose", "%g,%g,%g" % SHOOTER, "--hose-pose", "%g,%g,%g" % HOSE,
+                        "--pose-readers", "3",
                         "--target", "80,50,0", "--source", "%g,%g" % SOURCE],
                        capture_output=True, text=True, timeout=90)
     print(f"--- ffrs_mission (rc {r.returncode})\n{r.stdout}{r.stderr}", flush=True)
@@ -267,21 +268,15 @@ def part_fire(a, prefix, port):
           "the shooter's route ends at the shooting pose")
     laid = routes.get("hose/laid_hose") or []
     check(laid and draws(marker(ms, "hose", 0), laid), f"the laid hose drawn ({len(laid)} points)")
-    # The robots' poses are volatile: ffrs_mission writes each once, as soon as one reader (the
-    # coordinator) has matched, so the bridge may not have matched yet and miss one. A robot
-    # drawn is drawn where ffrs_mission put it, and at least one is.
-    drawn = 0
+    # The robots' poses are volatile: ffrs_mission waits for three readers of each (the
+    # coordinator and both bridges) before writing it, so the bridge draws both robots.
     for mid, at in ((0, SHOOTER), (1, HOSE)):
         rb = marker(ms, "robots", mid)
-        if rb is None:
-            print(f"note: robot {mid}'s pose did not reach the bridge", flush=True)
-            continue
-        drawn += 1
         corners = footprint((at[0], at[1], math.radians(at[2])))
-        check(len(rb["points"]) == 5 and all(math.hypot(p[0] - q[0], p[1] - q[1]) < 1e-6
-                                             for p, q in zip(rb["points"], corners)),
+        check(rb is not None and len(rb["points"]) == 5 and
+              all(math.hypot(p[0] - q[0], p[1] - q[1]) < 1e-6
+                  for p, q in zip(rb["points"], corners)),
               f"robot {mid} drawn where ffrs_mission put it")
-    check(drawn > 0, f"the robots drawn ({drawn} of 2)")
     log = open(os.path.join(a.work, "coordinator.log")).read()
     check(d["missionId"] in log, "the coordinator logged the bridge's fire mission")
 

@@ -86,6 +86,12 @@ int main(int argc, char** argv) {
   app.add_option("--source", source_s, "water source x,y[,yaw_deg]")->required();
   app.add_option("--shooter-pose", shooter_s, "publish the shooter's pose x,y,yaw_deg first");
   app.add_option("--hose-pose", hose_s, "publish the hose robot's pose x,y,yaw_deg first");
+  int pose_readers = 1;
+  app.add_option("--pose-readers", pose_readers,
+                 "readers of each robot pose to wait for before writing it (the poses are "
+                 "volatile: 2 when a bridge should draw the robots too; default 1, the "
+                 "coordinator)")
+      ->check(CLI::Range(1, 64));
   app.add_option("--id", id, "mission id");
   std::string pair_id, shooter_id = "shooter", hose_id = "hose";
   app.add_option("--pair", pair_id, "the robot pair to send (\"\": the coordinator assigns one)");
@@ -185,7 +191,11 @@ int main(int argc, char** argv) {
       const dds_entity_t w =
           p.writer(&geometry_msgs_msg_dds__PoseStamped__desc, ros_topic(prefix, robot + "/pose"),
                    topics::kShooterPose.profile);
-      if (!ffrs::dds::wait_for_readers(w, 1, timeout)) return false;
+      if (!ffrs::dds::wait_for_readers(w, pose_readers, timeout)) {
+        std::printf("timeout: %d reader(s) of %s/pose not found\n", pose_readers,
+                    robot.c_str());
+        return false;
+      }
       auto m = ffrs::dds::pose_stamped_now(pose, "map");
       ffrs::dds::check(dds_write(w, &m), "dds_write pose");
       return dds_wait_for_acks(w, DDS_SECS(timeout)) == 0;

@@ -192,8 +192,7 @@ int main(int argc, char** argv) {
           p.writer(&geometry_msgs_msg_dds__PoseStamped__desc, ros_topic(prefix, robot + "/pose"),
                    topics::kShooterPose.profile);
       if (!ffrs::dds::wait_for_readers(w, pose_readers, timeout)) {
-        std::printf("timeout: %d reader(s) of %s/pose not found\n", pose_readers,
-                    robot.c_str());
+        std::printf("timeout: %d reader(s) of %s/pose not found\n", pose_readers, robot.c_str());
         return false;
       }
       auto m = ffrs::dds::pose_stamped_now(pose, "map");

@@ -5,9 +5,29 @@
 
 namespace ffrs {
 
+double clearance_penalty(double c, double desired, double weight, double tight,
+                         double tight_weight) {
+  if (!(desired > 0.0)) return 0.0;
+  c = std::max(c, 0.0);
+  double p = 0.0;
+  if (weight > 0.0 && c < desired) {
+    const double r = (desired - c) / desired;
+    p += weight * r * r;
+  }
+  if (tight > 0.0 && tight_weight > 0.0 && c < tight) {
+    const double r = (tight - c) / tight;
+    p += tight_weight * r * r;
+  }
+  return p;
+}
+
 ClearanceCost::ClearanceCost(std::shared_ptr<const MapContext> map, const Footprint& fp,
-                             double desired, double weight)
+                             double desired, double weight, double tight, double tight_weight)
     : map_(std::move(map)), desired_(std::max(0.0, desired)), weight_(std::max(0.0, weight)) {
+  if (tight > 0.0 && tight_weight > 0.0) {
+    tight_ = std::min(tight, desired_);
+    tight_weight_ = tight_weight;
+  }
   centre_offset_ = fp.center_offset();
   half_len_ = 0.5 * fp.length;
   half_wid_ = 0.5 * fp.width;
@@ -54,8 +74,7 @@ double ClearanceCost::clearance(double x, double y, double c, double s) const {
 
 double ClearanceCost::penalty_of(double clearance) const {
   if (!enabled() || clearance >= desired_) return 0.0;
-  const double r = (desired_ - std::max(clearance, 0.0)) / desired_;
-  return weight_ * r * r;
+  return clearance_penalty(clearance, desired_, weight_, tight_, tight_weight_);
 }
 
 double ClearanceCost::penalty(double x, double y, double c, double s) const {

@@ -202,7 +202,7 @@ struct HybridAStar::Impl {
         h2d(*heur),
         ccost(map, checker->footprint(),
               params.clearance > 0 ? params.clearance + params.clearance_soft : 0.0,
-              params.clearance_weight) {
+              params.clearance_weight, params.clearance_tight, params.clearance_tight_weight) {
     p.heading_bins = std::max(8, p.heading_bins);
     p.curvature_steps = std::max(1, p.curvature_steps);
     p.xy_resolution = std::max(1e-3, p.xy_resolution);

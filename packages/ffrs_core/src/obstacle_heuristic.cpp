@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ffrs_core/clearance_cost.hpp"
+
 namespace ffrs {
 namespace {
 constexpr double kSqrt2 = 1.41421356237309505;
@@ -35,18 +37,20 @@ ObstacleHeuristic::ObstacleHeuristic(std::shared_ptr<const MapContext> map, doub
 }
 
 void ObstacleHeuristic::set_clearance_cost(double desired, double weight, double lateral,
-                                           double end_zone) {
+                                           double end_zone, double tight, double tight_weight) {
   penalty_.clear();
   end_zone_ = end_zone;
-  if (!(desired > 0 && weight > 0)) return;
+  if (!(desired > 0 && (weight > 0 || (tight > 0 && tight_weight > 0)))) return;
+  tight = std::min(tight, desired);
   const GridMap& g = map_->grid;
   penalty_.assign(static_cast<std::size_t>(w_) * h_, std::numeric_limits<float>::infinity());
   for (int j = 0; j < g.height(); ++j)
     for (int i = 0; i < g.width(); ++i) {
       const double c = std::max(0.0, map_->distance.distance(i, j) - lateral);
-      const double r = c < desired ? (desired - c) / desired : 0.0;
       float& b = penalty_[static_cast<std::size_t>(j / f_) * w_ + i / f_];
-      b = std::min(b, static_cast<float>(weight * r * r));  // a block: its best cell
+      // A block: its best cell.
+      b = std::min(b,
+                   static_cast<float>(clearance_penalty(c, desired, weight, tight, tight_weight)));
     }
 }
 

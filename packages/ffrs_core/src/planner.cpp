@@ -100,6 +100,10 @@ bool validate(const PlannerParams& p, std::string* error) {
     return fail("search.clearance_soft must be in [0, 20] m");
   if (!(s.clearance_weight >= 0 && s.clearance_weight <= 100))
     return fail("search.clearance_weight must be in [0, 100]");
+  if (!(s.clearance_tight >= 0 && s.clearance_tight <= s.clearance + s.clearance_soft))
+    return fail("search.clearance_tight must be in [0, clearance + clearance_soft] m");
+  if (!(s.clearance_tight_weight >= 0 && s.clearance_tight_weight <= 100))
+    return fail("search.clearance_tight_weight must be in [0, 100]");
   if (!(s.clearance_end_zone >= 0 && s.clearance_end_zone <= 100))
     return fail("search.clearance_end_zone must be in [0, 100] m");
   if (s.shot_patience < 0 || s.shot_patience > 10000000)
@@ -194,7 +198,8 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
       std::make_shared<ObstacleHeuristic>(map_, clearance, params_.search.heuristic_cell);
   heuristic->set_clearance_cost(
       params_.search.clearance > 0 ? params_.search.clearance + params_.search.clearance_soft : 0.0,
-      params_.search.clearance_weight, 0.5 * f.width, params_.search.clearance_end_zone);
+      params_.search.clearance_weight, 0.5 * f.width, params_.search.clearance_end_zone,
+      params_.search.clearance_tight, params_.search.clearance_tight_weight);
   // The backward reachability's pruning is approximate (one representative pose per bin): the
   // last search of a request runs without it, so it is off here when no retry follows.
   SearchParams normal = params_.search;

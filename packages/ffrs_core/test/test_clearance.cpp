@@ -89,6 +89,57 @@ TEST(ClearanceCost, EstimatesTheFootprintsDistanceAndChargesOnlyBelowTheDesired)
   EXPECT_FALSE(ClearanceCost(ctx, Footprint{}, 0.0, 8.0).enabled());
 }
 
+TEST(ClearanceCost, TheTightBandChargesOnlyBelowItsClearance) {
+  // d 1.5 m, w 1; t 0.6 m, w_t 10: above t the desired band alone, below it both.
+  EXPECT_DOUBLE_EQ(clearance_penalty(2.0, 1.5, 1.0, 0.6, 10.0), 0.0);
+  EXPECT_DOUBLE_EQ(clearance_penalty(1.0, 1.5, 1.0, 0.6, 10.0), 1.0 * (0.5 / 1.5) * (0.5 / 1.5));
+  EXPECT_DOUBLE_EQ(clearance_penalty(0.6, 1.5, 1.0, 0.6, 10.0), 1.0 * (0.9 / 1.5) * (0.9 / 1.5));
+  EXPECT_DOUBLE_EQ(clearance_penalty(0.3, 1.5, 1.0, 0.6, 10.0), 0.64 + 10.0 * 0.25);
+  EXPECT_DOUBLE_EQ(clearance_penalty(-1.0, 1.5, 1.0, 0.6, 10.0), 1.0 + 10.0);  // clamped at 0
+  EXPECT_DOUBLE_EQ(clearance_penalty(0.3, 1.5, 1.0), 0.64);                    // no band
+  EXPECT_DOUBLE_EQ(clearance_penalty(0.3, 0.0, 1.0, 0.6, 10.0), 0.0);          // cost off
+  // The class charges the same, and a tight band alone turns the cost on.
+  auto ctx = test::make_context(walled());
+  const ClearanceCost cc(ctx, Footprint{}, 1.5, 1.0, 0.6, 10.0);
+  const double c = cc.clearance(40.3, 12.3, 1, 0);
+  EXPECT_NEAR(cc.penalty(40.3, 12.3, 1, 0), clearance_penalty(c, 1.5, 1.0, 0.6, 10.0), 1e-12);
+  EXPECT_TRUE(ClearanceCost(ctx, Footprint{}, 1.5, 0.0, 0.6, 10.0).enabled());
+  EXPECT_FALSE(ClearanceCost(ctx, Footprint{}, 1.5, 0.0, 0.6, 0.0).enabled());
+}
+
+TEST(SearchClearance, TheTightBandLiftsAGrazeThatTheDesiredBandLeaves) {
+  // 0.5 m cells: a wall (y <= 11) with a 4.5 m long step 0.5 m high at x 48..52.5; start and
+  // goal 0.8 m above the wall, 80 m apart. The plain path passes the step at 0.3 m; a tight
+  // band alone (no desired-band weight) lifts it past the step, for less length than the
+  // default desired band takes to keep its distance.
+  auto ctx =
+      test::make_context(test::make_grid(200, 80, 0.5, {{0, 199, 20, 21}, {96, 104, 22, 22}}));
+  const Pose2D s{10, 12.8, 0}, g{90, 12.8, 0};
+  PlannerParams off, tight, defaults;
+  off.search.clearance = 0.0;
+  tight.search.clearance_weight = 0.0;
+  tight.search.clearance_tight = 0.6;
+  tight.search.clearance_tight_weight = 10.0;
+  auto run = [&](const PlannerParams& p) {
+    const PlanResult r = Planner(ctx, p).plan(s, g);
+    EXPECT_EQ(r.status, PlanStatus::kOk) << r.reason;
+    return evaluate_path(ctx->grid, Footprint{}, 0.2, r.path, s, g);
+  };
+  const PathEvaluation e_off = run(off), e_tight = run(tight), e_def = run(defaults);
+  EXPECT_FALSE(e_tight.erroneous);
+  EXPECT_LT(e_off.clearance, 0.5);
+  EXPECT_GE(e_tight.clearance, 0.5);
+  EXPECT_GE(e_def.clearance, 0.5);
+  EXPECT_LT(e_tight.length_ratio, e_def.length_ratio);
+  // A band above the desired clearance is named.
+  PlannerParams bad = tight;
+  bad.search.clearance_tight = 2.0;  // clearance + clearance_soft = 1.5 m
+  EXPECT_NE(Planner(ctx, bad).plan(s, g).reason.find("clearance_tight"), std::string::npos);
+  bad = tight;
+  bad.search.clearance_tight_weight = -1.0;
+  EXPECT_NE(Planner(ctx, bad).plan(s, g).reason.find("clearance_tight_weight"), std::string::npos);
+}
+
 // A 20 m wide road with a block sticking 6 m into it from below: the shortest forward path
 // passes the block's corner closer than 1 m; with the clearance cost the path keeps 1 m, and
 // through a gap only 2.5 m wide (0.25 m each side) a path still comes.

@@ -38,6 +38,8 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"clearance", number(&s.clearance)},
              {"clearance_soft", number(&s.clearance_soft)},
              {"clearance_weight", number(&s.clearance_weight)},
+             {"clearance_tight", number(&s.clearance_tight)},
+             {"clearance_tight_weight", number(&s.clearance_tight_weight)},
              {"clearance_end_zone", number(&s.clearance_end_zone)},
              {"shot_patience", number(&s.shot_patience)}};
   SmootherParams& m = p.smoother;

@@ -54,6 +54,12 @@ TEST(VehicleProfile, BenchmarkProfilesLoad) {
   EXPECT_DOUBLE_EQ(shorter.params.search.clearance_weight, 1.0);
   EXPECT_DOUBLE_EQ(shorter.params.clearance_compare_density, 40.0);
   EXPECT_DOUBLE_EQ(ffrs::PlannerParams{}.clearance_compare_density, 0.0);
+  VehicleProfile band;
+  ASSERT_TRUE(load_vehicle_profile(profile_path("../bench/tight_band"), &band, &err)) << err;
+  EXPECT_DOUBLE_EQ(band.params.search.clearance_weight, 1.0);
+  EXPECT_DOUBLE_EQ(band.params.search.clearance_tight, 0.6);
+  EXPECT_DOUBLE_EQ(band.params.search.clearance_tight_weight, 10.0);
+  EXPECT_DOUBLE_EQ(ffrs::PlannerParams{}.search.clearance_tight_weight, 0.0);
 }
 
 TEST(VehicleProfile, ClearanceCompareKeysAreRead) {
@@ -72,6 +78,18 @@ TEST(VehicleProfile, ClearanceCompareKeysAreRead) {
   EXPECT_DOUBLE_EQ(v.params.clearance_compare_density, 40.0);
   EXPECT_FALSE(parse_vehicle_profile("planner: {clearance_compare_time: -1}\n", &v, &err));
   EXPECT_NE(err.find("clearance_compare_time"), std::string::npos) << err;
+}
+
+TEST(VehicleProfile, ClearanceTightKeysAreReadAndRangeChecked) {
+  VehicleProfile v;
+  std::string err;
+  ASSERT_TRUE(parse_vehicle_profile(
+      "planner: {search: {clearance_tight: 0.6, clearance_tight_weight: 10}}\n", &v, &err))
+      << err;
+  EXPECT_DOUBLE_EQ(v.params.search.clearance_tight, 0.6);
+  EXPECT_DOUBLE_EQ(v.params.search.clearance_tight_weight, 10.0);
+  EXPECT_FALSE(parse_vehicle_profile("planner: {search: {clearance_tight: 1.6}}\n", &v, &err));
+  EXPECT_NE(err.find("clearance_tight"), std::string::npos) << err;
 }
 
 TEST(VehicleProfile, OmittedKeysKeepTheStartingValues) {

@@ -16,8 +16,11 @@
  * Cost (the form of Nav2 Smac's cost_penalty over an inflated costmap and of the distance cost
  * of Autoware's freespace planner): per metre driven at clearance c,
  *   1 + w ((d - c) / d)^2   for c < d,   1 otherwise,
- * with d the desired clearance [m] and w the weight (c is clamped to >= 0). Heuristics that
- * ignore it stay admissible (the extra cost is >= 0).
+ * with d the desired clearance [m] and w the weight (c is clamped to >= 0), plus an optional
+ * tight band for the grazes a path-level minimum clearance counts,
+ *   w_t ((t - c) / t)^2   for c < t,
+ * with t the tight clearance [m] (t <= d) and w_t its weight. Heuristics that ignore it stay
+ * admissible (the extra cost is >= 0).
  */
 #pragma once
 
@@ -29,15 +32,22 @@
 
 namespace ffrs {
 
+/// @brief Extra cost per metre driven at clearance c [m] (see the file comment):
+///        w ((d - c) / d)^2 below d plus w_t ((t - c) / t)^2 below t; 0 when d <= 0.
+double clearance_penalty(double c, double desired, double weight, double tight = 0.0,
+                         double tight_weight = 0.0);
+
 /// @brief Soft clearance cost (see the file comment).
 class ClearanceCost {
  public:
   /// @param desired  desired clearance d [m]; 0 turns the cost off
   /// @param weight   extra cost w per metre at zero clearance, a fraction of the length
+  /// @param tight    tight clearance t [m] of the second band (0: none; clamped to <= desired)
+  /// @param tight_weight  its extra cost w_t per metre at zero clearance
   ClearanceCost(std::shared_ptr<const MapContext> map, const Footprint& footprint, double desired,
-                double weight);
+                double weight, double tight = 0.0, double tight_weight = 0.0);
 
-  bool enabled() const { return desired_ > 0.0 && weight_ > 0.0; }
+  bool enabled() const { return desired_ > 0.0 && (weight_ > 0.0 || tight_weight_ > 0.0); }
   double desired() const { return desired_; }  ///< [m]
 
   /// Estimated clearance [m] of the bare footprint at the rear-axle pose (heading as cos, sin).
@@ -50,6 +60,7 @@ class ClearanceCost {
  private:
   std::shared_ptr<const MapContext> map_;
   double desired_, weight_;
+  double tight_ = 0.0, tight_weight_ = 0.0;
   double centre_offset_ = 0.0;              ///< [m] rectangle centre ahead of the rear axle
   double circ_r_ = 0.0;                     ///< [m] circumscribed radius of the rectangle
   double half_len_ = 0.0, half_wid_ = 0.0;  ///< [m] half extents of the rectangle

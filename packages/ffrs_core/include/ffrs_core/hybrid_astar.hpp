@@ -86,6 +86,11 @@ struct SearchParams {
   double clearance = 1.0;
   double clearance_soft = 0.5;
   double clearance_weight = 3.0;
+  /// A second, tight band (clearance_cost.hpp): below `clearance_tight` [m] (at most the
+  /// desired clearance plus `clearance_soft`; 0: off) a further `clearance_tight_weight` times
+  /// ((t - c) / t)^2 per metre, for the grazes that a path's minimum clearance counts.
+  double clearance_tight = 0.0;
+  double clearance_tight_weight = 0.0;
   double clearance_end_zone = 4.0;
   /// A collision-free shot that pays clearance cost is kept at the latest after as many
   /// further expansions as it took to find it, and at least this many (then the search stops

@@ -58,8 +58,10 @@ class ObstacleHeuristic {
   /// weight ((desired - c) / desired)^2 for the clearance estimate c = (distance-field value of
   /// the cell) - `lateral` [m] below `desired` [m] (the robot's half width: the clearance of a
   /// footprint beside an obstacle). Cells within `end_zone` [m] of the start or the goal are not
-  /// charged, as in the search. Takes effect at the next reset(); desired 0 turns it off.
-  void set_clearance_cost(double desired, double weight, double lateral, double end_zone);
+  /// charged, as in the search. The tight band (`tight` [m], `tight_weight`) as in
+  /// clearance_penalty(). Takes effect at the next reset(); desired 0 turns it off.
+  void set_clearance_cost(double desired, double weight, double lateral, double end_zone,
+                          double tight = 0.0, double tight_weight = 0.0);
   /// Charges the clearance cost set above (true, the default) or not; takes effect at the next
   /// reset() (a search without the cost, see HybridAStar::search).
   void set_clearance_charged(bool on) { charged_ = on; }

@@ -24,7 +24,7 @@ target_link_libraries(ffrs_certify PRIVATE ffrs_core::ffrs_core ffrs_io::ffrs_io
 ffrs_warnings(ffrs_plan ffrs_bench ffrs_certify)
 
 install(TARGETS ffrs_plan ffrs_bench ffrs_certify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(PROGRAMS scripts/ffrs_sitegen.py DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS scripts/ffrs_sitegen.py scripts/ffrs_bench_compare.py DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(BUILD_TESTING)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -38,4 +38,9 @@ if(BUILD_TESTING)
       --map ${FFRS_REPO_CONFIG}/maps/petrochem.yaml --data ${FFRS_TEST_DATA}
       --work ${CMAKE_CURRENT_BINARY_DIR}/cli_test --profiles ${FFRS_REPO_CONFIG}/profiles)
   set_tests_properties(ffrs_tools_cli PROPERTIES TIMEOUT 300)
+  # The run comparison on hand-made summaries with known figures.
+  add_test(NAME ffrs_bench_compare
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_bench_compare.py
+      ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ffrs_bench_compare.py)
+  set_tests_properties(ffrs_bench_compare PROPERTIES TIMEOUT 60)
 endif()

@@ -14,6 +14,7 @@ double clearance_penalty(double c, double desired, double weight, double tight,
     const double r = (desired - c) / desired;
     p += weight * r * r;
   }
+  tight = std::min(tight, desired);  // the band lies within the desired one
   if (tight > 0.0 && tight_weight > 0.0 && c < tight) {
     const double r = (tight - c) / tight;
     p += tight_weight * r * r;
@@ -25,7 +26,7 @@ ClearanceCost::ClearanceCost(std::shared_ptr<const MapContext> map, const Footpr
                              double desired, double weight, double tight, double tight_weight)
     : map_(std::move(map)), desired_(std::max(0.0, desired)), weight_(std::max(0.0, weight)) {
   if (tight > 0.0 && tight_weight > 0.0) {
-    tight_ = std::min(tight, desired_);
+    tight_ = tight;
     tight_weight_ = tight_weight;
   }
   centre_offset_ = fp.center_offset();

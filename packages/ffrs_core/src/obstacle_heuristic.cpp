@@ -41,7 +41,6 @@ void ObstacleHeuristic::set_clearance_cost(double desired, double weight, double
   penalty_.clear();
   end_zone_ = end_zone;
   if (!(desired > 0 && (weight > 0 || (tight > 0 && tight_weight > 0)))) return;
-  tight = std::min(tight, desired);
   const GridMap& g = map_->grid;
   penalty_.assign(static_cast<std::size_t>(w_) * h_, std::numeric_limits<float>::infinity());
   for (int j = 0; j < g.height(); ++j)

@@ -33,7 +33,8 @@
 namespace ffrs {
 
 /// @brief Extra cost per metre driven at clearance c [m] (see the file comment):
-///        w ((d - c) / d)^2 below d plus w_t ((t - c) / t)^2 below t; 0 when d <= 0.
+///        w ((d - c) / d)^2 below d plus w_t ((t - c) / t)^2 below t, with t taken as at
+///        most d; 0 when d <= 0.
 double clearance_penalty(double c, double desired, double weight, double tight = 0.0,
                          double tight_weight = 0.0);
 
@@ -42,7 +43,8 @@ class ClearanceCost {
  public:
   /// @param desired  desired clearance d [m]; 0 turns the cost off
   /// @param weight   extra cost w per metre at zero clearance, a fraction of the length
-  /// @param tight    tight clearance t [m] of the second band (0: none; clamped to <= desired)
+  /// @param tight    tight clearance t [m] of the second band (0: none; at most desired, as in
+  ///                 clearance_penalty())
   /// @param tight_weight  its extra cost w_t per metre at zero clearance
   ClearanceCost(std::shared_ptr<const MapContext> map, const Footprint& footprint, double desired,
                 double weight, double tight = 0.0, double tight_weight = 0.0);

@@ -13,7 +13,9 @@
 #   mission without outcome (exit 3) and not logged by the coordinator, the hose robot's mission
 #   refused, hq's plan request planned, an unsecured one unanswered; compose down, nothing left.
 # Exits 0 when every check passes, 1 with the reason otherwise (also when podman cannot run).
-# Environment: FFRS_TEST_DOMAIN (default 85), FFRS_TEST_SECURE_DOMAIN (secured phases,
+# Environment: FFRS_HOST_INSTALL (the colcon install tree of the host's ffrs_mission and
+#   ffrs_goal, default install/, built when missing there; .ci/run gives the sanitizer build's),
+#   FFRS_TEST_DOMAIN (default 85), FFRS_TEST_SECURE_DOMAIN (secured phases,
 #   default 88; 0-230), FFRS_TEST_SECURE=0 (skip the secured phases), FFRS_CONTAINER_STATE
 #   (scripts/containers.sh), FFRS_TEST_WORK (default out/test_containers).
 set -euo pipefail
@@ -99,12 +101,17 @@ p_lint() {
   echo "ok: dockerfilelint rejects a bad Dockerfile"
 }
 
-HOST_MISSION="$REPO/install/ffrs_fleet/bin/ffrs_mission"
-HOST_GOAL="$REPO/install/ffrs_dds/bin/ffrs_goal"
+HOST_INSTALL=${FFRS_HOST_INSTALL:-$REPO/install}
+HOST_MISSION="$HOST_INSTALL/ffrs_fleet/bin/ffrs_mission"
+HOST_GOAL="$HOST_INSTALL/ffrs_dds/bin/ffrs_goal"
 p_host_build() {
   if [ -x "$HOST_MISSION" ] && [ -x "$HOST_GOAL" ]; then
     echo "host tools present: $HOST_MISSION, $HOST_GOAL"
     return 0
+  fi
+  if [ -n "${FFRS_HOST_INSTALL:-}" ]; then
+    echo "FFRS_HOST_INSTALL=$FFRS_HOST_INSTALL holds no ffrs_mission and ffrs_goal" >&2
+    return 1
   fi
   scripts/install_deps.sh
   scripts/build.sh --packages-up-to ffrs_fleet ffrs_dds

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the whole workspace with AddressSanitizer and UndefinedBehaviorSanitizer (Debug, -O1)
-# in build-asan/ and install-asan/ and runs every test; non-zero on any failure or report.
+# in build-asan/ and install-asan/ and runs every test (FFRS_TEST_JOBS at a time, default 2, as
+# scripts/test.sh); non-zero on any failure or report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
@@ -21,5 +22,5 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 colcon --log-base log-asan test --base-paths packages test --build-base build-asan \
   --install-base install-asan --event-handlers console_cohesion- \
-  --return-code-on-test-failure --ctest-args --output-on-failure
+  --return-code-on-test-failure --ctest-args -j"${FFRS_TEST_JOBS:-2}" --output-on-failure
 colcon test-result --test-result-base build-asan --verbose

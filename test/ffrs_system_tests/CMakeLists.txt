@@ -60,3 +60,16 @@ list(SORT FFRS_EXTRA_TEST_FILES)
 foreach(f ${FFRS_EXTRA_TEST_FILES})
   include(${f})
 endforeach()
+
+# `ctest -j` (scripts/test.sh runs two tests at a time) starts the tests with the highest COST
+# first when it has no timings of an earlier run (a clean build): the longest tests [s, Release
+# and sanitizer builds], so that none of them starts last and runs on alone.
+foreach(entry load_and_limits:90 zones_planner:60 faults_coordinator_kills:60 security:55
+        fire_mission_rules:50 containers_entrypoint:25 bridge_foxglove:20 bridge_security:20)
+  string(REPLACE ":" ";" kv ${entry})
+  list(GET kv 0 name)
+  list(GET kv 1 cost)
+  if(TEST ${name})
+    set_tests_properties(${name} PROPERTIES COST ${cost})
+  endif()
+endforeach()

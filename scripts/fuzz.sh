@@ -54,7 +54,7 @@ if [ -z "${FFRS_FUZZ_SKIP_BUILD:-}" ]; then
 fi
 
 # --- fuzz ----------------------------------------------------------------------------------------
-# new_delete_type_mismatch=0: see scripts/test_sanitizers.sh (Debian's libfastrtps; no target
+# new_delete_type_mismatch=0: see scripts/sanitizer_env.sh (Debian's libfastrtps; no target
 # starts Fast DDS, the option only keeps the settings of the two scripts alike).
 export ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

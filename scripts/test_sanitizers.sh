@@ -15,11 +15,8 @@ colcon --log-base log-asan build --base-paths packages test --build-base build-a
   -DCMAKE_CXX_FLAGS_DEBUG= -DCMAKE_C_FLAGS_DEBUG= \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
   "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined"
-# new_delete_type_mismatch=0: Debian's libfastrtps 2.9 itself deletes its StatisticsWriterImpl
-# through a base of another size (reported inside the library on every Fast DDS participant
-# teardown); everything else stays fatal.
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0
-export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# shellcheck source=scripts/sanitizer_env.sh
+. scripts/sanitizer_env.sh
 colcon --log-base log-asan test --base-paths packages test --build-base build-asan \
   --install-base install-asan --event-handlers console_cohesion- \
   --return-code-on-test-failure --ctest-args -j"${FFRS_TEST_JOBS:-2}" --output-on-failure

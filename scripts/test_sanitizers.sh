@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the whole workspace with AddressSanitizer and UndefinedBehaviorSanitizer (Debug, -O1)
 # in build-asan/ and install-asan/ and runs every test (FFRS_TEST_JOBS at a time, default 2, as
-# scripts/test.sh); non-zero on any failure or report.
+# scripts/test.sh); non-zero on any failure or report, with the failed tests' output.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
@@ -17,7 +17,14 @@ colcon --log-base log-asan build --base-paths packages test --build-base build-a
   "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined"
 # shellcheck source=scripts/sanitizer_env.sh
 . scripts/sanitizer_env.sh
+# The coordinator's tests multiply their planning budgets [s] by this (test_maps.hpp): this build
+# plans about 2.5 to 3 times slower than Release (ffrs_mission_bench), and two tests run at once.
+export FFRS_TEST_TIME_SCALE=${FFRS_TEST_TIME_SCALE:-4}
+# The output is kept short on success; test-result --verbose prints every failed test's
+# output, and runs even when a test failed, so that a CI log says what failed.
+rc=0
 colcon --log-base log-asan test --base-paths packages test --build-base build-asan \
   --install-base install-asan --event-handlers console_cohesion- \
-  --return-code-on-test-failure --ctest-args -j"${FFRS_TEST_JOBS:-2}" --output-on-failure
-colcon test-result --test-result-base build-asan --verbose
+  --return-code-on-test-failure --ctest-args -j"${FFRS_TEST_JOBS:-2}" --output-on-failure || rc=$?
+colcon test-result --test-result-base build-asan --verbose || { [ "$rc" -ne 0 ] || rc=1; }
+exit "$rc"

@@ -170,7 +170,7 @@ bool validate(const MissionPlannerConfig& c, std::string* error) {
   if (c.via_candidates < 0) return fail("via_candidates must be >= 0");
   if (!(c.schedule_dt > 0 && c.schedule_dt <= 1.0)) return fail("schedule_dt must be in (0, 1] s");
   if (!(c.route_time_budget >= 0 && c.join_time_budget >= 0 && c.rollback_time_budget >= 0 &&
-        c.mission_time_budget > 0))
+        c.rollback_improve_min_budget >= 0 && c.mission_time_budget > 0))
     return fail("time budgets must be >= 0 s (mission_time_budget > 0 s)");
   return true;
 }

@@ -194,9 +194,11 @@ class RollbackSearch {
     // Once a rollback fits, a further candidate only improves it: a few times the time the
     // best one took is enough (hard candidates are rarely much shorter).
     // The exhaustive search (a reference) gives every candidate the full budget.
-    const double per_plan = rb.ok && !cf.source_heading_exhaustive
-                                ? std::min(cf.rollback_time_budget, std::max(0.05, 4e-3 * best_ms_))
-                                : cf.rollback_time_budget;
+    const double per_plan =
+        rb.ok && !cf.source_heading_exhaustive
+            ? std::min(cf.rollback_time_budget,
+                       std::max(cf.rollback_improve_min_budget, 4e-3 * best_ms_))
+            : cf.rollback_time_budget;
     PlanResult r = planner_.plan(start_, g, cx_.cancel, cx_.budget(per_plan));
     ++cx_.tm.core_plans;
     if (r.status != PlanStatus::kOk) {

@@ -14,6 +14,7 @@
 #include "ffrs_coordinator/geometry.hpp"
 #include "ffrs_coordinator/mission_planner.hpp"
 #include "ffrs_core/dubins.hpp"
+#include "test_maps.hpp"
 
 namespace fc = ffrs::coordinator;
 using ffrs::GridMap;
@@ -176,7 +177,7 @@ TEST(FireModel, BadFiresAndParametersAreNamed) {
 
 TEST(FireMission, ChoosesAPoseThatMeetsEveryRule) {
   auto map = yard(tank);
-  fc::MissionPlannerConfig cf;
+  fc::MissionPlannerConfig cf = fc::test::config();
   fc::MissionPlanner mp(map, cf);
   const fc::MissionRequest req = fire_mission();
   const fc::MissionPlan p = mp.plan(req);
@@ -190,7 +191,7 @@ TEST(FireMission, ChoosesAPoseThatMeetsEveryRule) {
 
 TEST(FireMission, WindKeepsTheCannonOutOfTheDownwindSector) {
   auto map = yard(tank);
-  fc::MissionPlannerConfig cf;
+  fc::MissionPlannerConfig cf = fc::test::config();
   fc::MissionPlanner mp(map, cf);
   const fc::MissionPlan calm = mp.plan(fire_mission());
   ASSERT_EQ(calm.state, fc::MissionState::kPlanned) << calm.reason;
@@ -219,7 +220,7 @@ TEST(FireMission, LineOfSightThroughTheOnlyGapInAWall) {
     return ring && !gap;
   };
   auto map = yard(walled);
-  fc::MissionPlannerConfig cf;
+  fc::MissionPlannerConfig cf = fc::test::config();
   fc::MissionPlanner mp(map, cf);
   const fc::MissionRequest req = fire_mission();
   const fc::MissionPlan p = mp.plan(req);
@@ -242,7 +243,7 @@ TEST(FireMission, LineOfSightThroughTheOnlyGapInAWall) {
 
 TEST(FireMission, RobotsStandingInTheHeatZoneAreRejected) {
   auto map = yard(tank);
-  fc::MissionPlanner mp(map, fc::MissionPlannerConfig{});
+  fc::MissionPlanner mp(map, fc::test::config());
   fc::MissionRequest req = fire_mission();
   req.shooter_pose = {kFx - 12.0, kFy, 0.0};  // 40 MW: the robots' zone reaches about 8.7 m
   req.fire->heat_release_rate = 200000.0;     // 200 MW: about 19.5 m
@@ -253,7 +254,7 @@ TEST(FireMission, RobotsStandingInTheHeatZoneAreRejected) {
 
 TEST(FireMission, BadFireAndFireOutsideTheMapAreInvalidRequests) {
   auto map = yard(tank);
-  fc::MissionPlanner mp(map, fc::MissionPlannerConfig{});
+  fc::MissionPlanner mp(map, fc::test::config());
   fc::MissionRequest req = fire_mission();
   req.fire->radius = std::nan("");
   fc::MissionPlan p = mp.plan(req);
@@ -275,7 +276,7 @@ TEST(FireMission, HazardZonesKeepEveryRouteOut) {
   z.id = "gas";
   z.center = {60.0, 60.0};  // on the straight way from the yard to the fire
   z.radius = 10.0;
-  fc::MissionPlannerConfig cf;
+  fc::MissionPlannerConfig cf = fc::test::config();
   fc::MissionPlanner mp(map, cf, {z});
   ASSERT_TRUE(mp.config_error().empty()) << mp.config_error();
   const fc::MissionRequest req = fire_mission();
@@ -296,7 +297,7 @@ TEST(FireMission, HazardZonesKeepEveryRouteOut) {
 // straight behind it adds nothing; everything else in the two estimates is the same.
 TEST(FireMission, ASourceAheadOfThePoseCostsTheHoseALoop) {
   auto map = yard(tank);
-  fc::MissionPlannerConfig cf;
+  fc::MissionPlannerConfig cf = fc::test::config();
   cf.fire.max_full_plans = 1;
   fc::MissionPlanner mp(map, cf);
   // The candidate due west of the tank on the first ring, facing it: cannon 10 m from the edge.
@@ -342,7 +343,7 @@ TEST(FireMission, ChosenPoseWithinFivePercentOfBruteForce) {
            (x > 40 && x < 44 && y > 30 && y < 90);
   };
   auto map = yard(site);
-  fc::MissionPlannerConfig cf;
+  fc::MissionPlannerConfig cf = fc::test::config();
   cf.fire.bearing_step = 20.0 * kPi / 180.0;  // the same candidates for both, half the default
   fc::MissionPlanner mp(map, cf);
   fc::MissionPlannerConfig brute_cf = cf;

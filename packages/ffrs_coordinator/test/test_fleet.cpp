@@ -130,7 +130,7 @@ TEST(FleetAssign, TotalAndWorstObjectivesAndUnassignable) {
 class FleetPlant : public ::testing::Test {
  protected:
   void SetUp() override {
-    fc::MissionPlannerConfig cf;
+    fc::MissionPlannerConfig cf = fc::test::config();
     fleet = std::make_unique<fc::FleetPlanner>(pairs(2), cf, fc::FleetParams{});
     fleet->set_map(plant_map());
     fleet->set_pose(0, true, {20.0, 10.0, deg(90)});

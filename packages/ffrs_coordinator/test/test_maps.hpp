@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "ffrs_coordinator/mission.hpp"
 #include "ffrs_core/collision_checker.hpp"
 #include "ffrs_io/map_io.hpp"
 
@@ -24,6 +25,25 @@ inline std::shared_ptr<const MapContext> plant_map() {
     return std::make_shared<const MapContext>(std::move(*g));
   }();
   return ctx;
+}
+
+/// The default configuration with every wall-clock budget multiplied by FFRS_TEST_TIME_SCALE
+/// (default 1): scripts/test_sanitizers.sh sets it so that the slower sanitizer build does the
+/// same work within its budgets as the Release build, and the tests check the same outcomes.
+inline MissionPlannerConfig config() {
+  MissionPlannerConfig c;
+  const char* env = std::getenv("FFRS_TEST_TIME_SCALE");
+  const double k = env ? std::atof(env) : 1.0;
+  if (!(k > 0)) {
+    ADD_FAILURE() << "FFRS_TEST_TIME_SCALE must be > 0, is '" << env << "'";
+    return c;
+  }
+  for (double* b : {&c.route_time_budget, &c.join_time_budget, &c.rollback_time_budget,
+                    &c.rollback_improve_min_budget, &c.mission_time_budget, &c.via_time_budget,
+                    &c.planner.search.time_budget, &c.fire.candidate_time_budget,
+                    &c.fire.time_budget, &c.fire.improve_time_budget})
+    *b *= k;
+  return c;
 }
 
 }  // namespace ffrs::coordinator::test

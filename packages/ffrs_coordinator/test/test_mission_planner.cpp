@@ -210,12 +210,12 @@ void expect_good_plan(const fc::MissionPlan& p, const fc::MissionRequest& r,
   EXPECT_NEAR(p.rollback_length, fc::path_length(rb), 1e-9);
   EXPECT_NEAR(p.rollback_time, p.rollback_length / r.hose_speed, 1e-9);
   EXPECT_NEAR(p.mission_time, p.approach_time + p.rollback_time, 1e-9);
-  EXPECT_LT(p.timing.total_ms, 1000.0);
+  EXPECT_GT(p.timing.total_ms, 0.0);  // reported (its figures are benchmarks', not a test's)
 }
 
 class PlantMission : public ::testing::Test {
  protected:
-  fc::MissionPlannerConfig cfg;
+  fc::MissionPlannerConfig cfg = fc::test::config();
   std::unique_ptr<fc::MissionPlanner> mp;
   void SetUp() override {
     mp = std::make_unique<fc::MissionPlanner>(plant_map(), cfg);
@@ -414,7 +414,7 @@ TEST_F(PlantMission, ExhaustiveHeadingSearchIsNeverShorterByMuch) {
 }
 
 TEST(MissionConfig, InvalidConfigurationRejectsEveryMission) {
-  fc::MissionPlannerConfig cfg;
+  fc::MissionPlannerConfig cfg = fc::test::config();
   cfg.source_headings = 0;
   fc::MissionPlanner mp(plant_map(), cfg);
   EXPECT_FALSE(mp.config_error().empty());
@@ -451,7 +451,7 @@ std::shared_ptr<const MapContext> corridor_map() {
 
 TEST(CorridorMission, NoTurnAroundAtADeadEndIsRejected) {
   auto ctx = corridor_map();
-  fc::MissionPlannerConfig cfg;
+  fc::MissionPlannerConfig cfg = fc::test::config();
   fc::MissionPlanner mp(ctx, cfg);
   fc::MissionRequest r;
   r.shooter_pose = {20, 20.5, 0};
@@ -464,7 +464,6 @@ TEST(CorridorMission, NoTurnAroundAtADeadEndIsRejected) {
   EXPECT_EQ(p.reason.rfind("no turn-around fits at the target: ", 0), 0u) << p.reason;
   // Both routes existed: it is the turn that fails.
   EXPECT_FALSE(p.shooter_route.empty());
-  EXPECT_LT(p.timing.total_ms, 5000.0);
   // The same mission with the target in the yard, where the robots can turn, is planned.
   r.target = {30, 28, 0};
   r.water_source = {6, 6};
@@ -473,7 +472,7 @@ TEST(CorridorMission, NoTurnAroundAtADeadEndIsRejected) {
 }
 
 TEST(CorridorMission, EnclosedTargetIsRejected) {
-  fc::MissionPlanner mp(corridor_map(), fc::MissionPlannerConfig{});
+  fc::MissionPlanner mp(corridor_map(), fc::test::config());
   fc::MissionRequest r;
   r.shooter_pose = {20, 20.5, 0};
   r.hose_pose = {12, 20.5, 0};
@@ -485,7 +484,7 @@ TEST(CorridorMission, EnclosedTargetIsRejected) {
 }
 
 TEST(CorridorMission, EnclosedWaterSourceIsRejected) {
-  fc::MissionPlanner mp(corridor_map(), fc::MissionPlannerConfig{});
+  fc::MissionPlanner mp(corridor_map(), fc::test::config());
   fc::MissionRequest r;
   r.shooter_pose = {20, 20.5, 0};
   r.hose_pose = {12, 20.5, 0};

@@ -122,12 +122,11 @@ TEST(HybridAStar, GoalFacingAWallAtItsBackIsNoPathQuickly) {
   SearchParams sp;
   sp.enclosure_check_after = 50;
   Fixture f(test::make_grid(80, 60, 1.0, {{0, 79, 0, 1}}), 0.19, sp);
-  const auto t0 = Clock::now();
   const auto r =
       f.search->search({40, 40, 0}, {40, 3.3, kPi / 2}, Clock::now() + std::chrono::seconds(5));
   EXPECT_EQ(r.status, SearchStatus::kNoPath);
   EXPECT_NE(r.reason.find("enclosed"), std::string::npos) << r.reason;
-  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 2.0);
+  EXPECT_LT(r.expansions, 100u);  // found by the enclosure check, not by flooding the map
 }
 
 // 400 m x 400 m with a wall along the bottom; the goal's back is 1.2 m from it (unreachable).
@@ -153,14 +152,12 @@ TEST(HybridAStar, ClosedBackwardReachabilityEndsTheSearchAtOnce) {
   sp.enclosure_check_after = 0;
   sp.backward_after = 50;
   Fixture f(wall_at_bottom(), 0.19, sp);
-  const auto t0 = Clock::now();
   const auto r =
       f.search->search(kFarStart, kGoalBackToWall, Clock::now() + std::chrono::seconds(20));
   EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.reason;
   EXPECT_NE(r.reason.find("search margin"), std::string::npos) << r.reason;
   EXPECT_LT(r.expansions, 100u);
   EXPECT_GT(r.backward_bins, 0u);
-  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 5.0);
 }
 
 TEST(HybridAStar, OpenBackwardReachabilityKeepsTheSearchGoing) {
@@ -275,14 +272,11 @@ TEST(HybridAStar, DisconnectedAreasAreRejectedWithoutFloodingTheMap) {
   Fixture f(test::make_grid(
       2000, 1000, 1.0,
       {{100, 130, 100, 100}, {100, 130, 130, 130}, {100, 100, 100, 130}, {130, 130, 100, 130}}));
-  const auto t0 = Clock::now();
   const auto r =
       f.search->search({115, 115, 0}, {1500, 800, 0}, Clock::now() + std::chrono::seconds(5));
-  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_EQ(r.status, SearchStatus::kNoPath);
   EXPECT_NE(r.reason.find("different free areas"), std::string::npos) << r.reason;
   EXPECT_LT(r.heuristic_cells, 1000u);  // no flood
-  EXPECT_LT(s, 1.0);
 }
 
 }  // namespace

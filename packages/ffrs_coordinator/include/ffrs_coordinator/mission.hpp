@@ -101,7 +101,10 @@ struct MissionPlannerConfig {
   double route_time_budget = 0.0;     ///< [s] shooter route plan, 0 = the planner's search budget
   double join_time_budget = 0.25;     ///< [s] per plan of the hose robot to a junction
   double rollback_time_budget = 0.3;  ///< [s] per rollback plan (one per source heading)
-  double mission_time_budget = 5.0;   ///< [s] the whole mission; exceeded -> rejected
+  /// [s] once a rollback fits, each further candidate has 4 times the best plan's time, but at
+  /// least this (and at most rollback_time_budget).
+  double rollback_improve_min_budget = 0.05;
+  double mission_time_budget = 5.0;  ///< [s] the whole mission; exceeded -> rejected
   /// [m] distances from the coupling of the via poses tried when the hose cannot follow the
   /// direct rollback (see MissionPlanner), in order.
   std::vector<double> via_distances = {10.0, 15.0, 20.0};

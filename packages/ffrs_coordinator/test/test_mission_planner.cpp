@@ -423,6 +423,12 @@ TEST(MissionConfig, InvalidConfigurationRejectsEveryMission) {
   EXPECT_NE(p.reason.find("source_headings"), std::string::npos) << p.reason;
   EXPECT_STREQ(fc::to_string(fc::MissionState::kSuperseded), "superseded");
   EXPECT_EQ(static_cast<int>(fc::MissionState::kRejected), 3);  // ffrs_msgs/MissionStatus
+  fc::MissionPlannerConfig bad_budget = fc::test::config();
+  bad_budget.rollback_improve_min_budget = -0.01;
+  std::string why;
+  EXPECT_FALSE(fc::validate(bad_budget, &why));
+  EXPECT_NE(why.find("time budgets"), std::string::npos) << why;
+  EXPECT_TRUE(fc::validate(fc::test::config(), &why)) << why;
 }
 
 // ---- synthetic map: a dead-end corridor too narrow to turn in

@@ -1,4 +1,4 @@
-// The maps the coordinator's tests plan on.
+// The maps the coordinator's tests plan on, and their configuration.
 #pragma once
 
 #include <gtest/gtest.h>

@@ -358,14 +358,15 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
                                                              : params_.search.time_budget));
   std::vector<ArcSegment> segs;
   const int stages = !tight_search_ ? 1 : final_search_ ? 3 : 2;
-  // Search k but the last may run for share * (1 - share)^k of the budget (share = normal_share:
-  // 50 %, 25 % by default); the last gets whatever is left.
-  const auto budget = deadline - t0;
+  // Every search but the last may run for `normal_share` of the time left when it starts (the
+  // normal search half the budget, a tight retry after a normal search that used its half a
+  // quarter, more after one that failed at once); the last gets whatever is left.
   auto stage_deadline = [&](int stage) {
     if (stage == stages - 1) return deadline;
-    const double f = params_.normal_share * std::pow(1.0 - params_.normal_share, stage);
-    return std::min(deadline,
-                    clock::now() + std::chrono::duration_cast<clock::duration>(budget * f));
+    const auto now = clock::now();
+    if (now >= deadline) return deadline;
+    return now + std::chrono::duration_cast<clock::duration>((deadline - now) *
+                                                             params_.normal_share);
   };
   SearchResult sr = run_search(0, start, goal, stage_deadline(0), cancel, &segs);
   bool plain = false;

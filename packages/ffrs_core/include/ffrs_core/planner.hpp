@@ -65,10 +65,12 @@ struct PlannerParams {
   /// The retries' enclosure checks use the footprint eroded by this much on every side [m], so
   /// that their one-pose-per-bin verdict "enclosed" does not miss centimetre passages.
   double enclosure_erosion = 0.05;
-  /// Time shares of the searches: the normal search may run for `normal_share` of the budget,
-  /// the tight retry for normal_share * (1 - normal_share), the last one gets whatever is left
-  /// (a passage blocked only by the margin would otherwise let the normal search flood the map
-  /// until the whole budget is gone).
+  /// Time shares of the searches: each search but the last may run for `normal_share` of the
+  /// time left when it starts (the normal search for that share of the budget, a tight retry
+  /// after a normal search that used all of its share for normal_share * (1 - normal_share),
+  /// more after one that failed at once); the last one gets whatever is left (a passage blocked
+  /// only by the margin would otherwise let the normal search flood the map until the whole
+  /// budget is gone).
   double normal_share = 0.5;
   /// With the clearance cost on (search.clearance and clearance_weight > 0): after the normal
   /// search succeeds, search once more without the cost and keep that path when it costs less

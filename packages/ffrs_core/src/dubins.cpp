@@ -117,7 +117,7 @@ bool normalise(const Pose2D& a, const Pose2D& b, double radius, Norm* n, double*
   n->ca = std::cos(*alpha);
   n->sb = std::sin(*beta);
   n->cb = std::cos(*beta);
-  n->cab = std::cos(*alpha - *beta);
+  n->cab = n->ca * n->cb + n->sa * n->sb;  // cos(alpha - beta)
   return true;
 }
 
@@ -150,7 +150,7 @@ DubinsPath dubins_shortest(const Pose2D& a, const Pose2D& b, double radius) {
   return n > 0 ? all[0] : DubinsPath{};
 }
 
-double dubins_distance(const Pose2D& a, const Pose2D& b, double radius) {
+double dubins_distance_reference(const Pose2D& a, const Pose2D& b, double radius) {
   Norm n{};
   double alpha = 0, beta = 0;
   if (!normalise(a, b, radius, &n, &alpha, &beta)) return 0.0;
@@ -158,6 +158,104 @@ double dubins_distance(const Pose2D& a, const Pose2D& b, double radius) {
   for (int w = 0; w < 6; ++w) {
     double t, p, q;
     if (kWords[w](n, alpha, beta, &t, &p, &q)) best = std::min(best, snap(t) + p + snap(q));
+  }
+  return best * radius;
+}
+
+double dubins_distance(const Pose2D& a, const Pose2D& b, double radius) {
+  if (!is_finite(a) || !is_finite(b) || !std::isfinite(radius) || radius <= 0) return 0.0;
+  return dubins_distance(a, std::cos(a.yaw), std::sin(a.yaw), b, std::cos(b.yaw), std::sin(b.yaw),
+                         radius);
+}
+
+double dubins_distance(const Pose2D& a, double cos_a, double sin_a, const Pose2D& b, double cos_b,
+                       double sin_b, double radius) {
+  // The words of dubins_distance_reference() with the trigonometry done by rotations: the
+  // normalised headings alpha, beta from the given cos and sin, and the two arcs of LSL and RSR
+  // from which side of the tangent the arc ends lie (their sum is beta - alpha or that plus a
+  // full turn), so that only LSR and RSL need one atan2 each. Near a boundary of those tests
+  // (an arc of about 0 or 2 pi, where the reference snaps) the reference decides.
+  constexpr double kEdge = 1e-9;
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double dist = std::hypot(dx, dy);
+  double cphi = 1.0, sphi = 0.0;  // direction a -> b (the reference's atan2(0, 0) = 0)
+  if (dist > 0.0) {
+    cphi = dx / dist;
+    sphi = dy / dist;
+  }
+  const double d = dist / radius;
+  const double ca = cos_a * cphi + sin_a * sphi, sa = sin_a * cphi - cos_a * sphi;
+  const double cb = cos_b * cphi + sin_b * sphi, sb = sin_b * cphi - cos_b * sphi;
+  const double cab = ca * cb + sa * sb;
+  const double m = mod2pi(b.yaw - a.yaw);  // beta - alpha
+  if ((m > 0.0 && m < kEdge) || m > kTwoPi - kEdge) return dubins_distance_reference(a, b, radius);
+  const double m_r = m > 0.0 ? kTwoPi - m : 0.0;  // alpha - beta
+  double best = 1e300;
+  // LSL: left arc alpha -> theta, straight, left arc theta -> beta.
+  double p2 = 2 + d * d - 2 * cab + 2 * d * (sa - sb);
+  if (p2 >= -1e-10) {
+    const double p = std::sqrt(std::max(p2, 0.0));
+    if (p < 1e-6) {
+      best = std::min(best, m + p);
+    } else {
+      const double vx = d + sa - sb, vy = cb - ca;  // direction theta, length p
+      const double c1 = ca * vy - sa * vx;          // p sin(theta - alpha)
+      const double c2 = vx * sb - vy * cb;          // p sin(beta - theta)
+      if (std::abs(c1) < kEdge * p || std::abs(c2) < kEdge * p)
+        return dubins_distance_reference(a, b, radius);
+      const bool in = m <= kPi ? (c1 > 0 && c2 > 0) : !(c1 < 0 && c2 < 0);
+      best = std::min(best, p + m + (in ? 0.0 : kTwoPi));
+    }
+  }
+  // RSR: the mirror image, right arcs.
+  p2 = 2 + d * d - 2 * cab + 2 * d * (sb - sa);
+  if (p2 >= -1e-10) {
+    const double p = std::sqrt(std::max(p2, 0.0));
+    if (p < 1e-6) {
+      best = std::min(best, m_r + p);
+    } else {
+      const double vx = d - sa + sb, vy = ca - cb;
+      const double c1 = vx * sa - vy * ca;  // p sin(alpha - theta)
+      const double c2 = cb * vy - sb * vx;  // p sin(theta - beta)
+      if (std::abs(c1) < kEdge * p || std::abs(c2) < kEdge * p)
+        return dubins_distance_reference(a, b, radius);
+      const bool in = m_r <= kPi ? (c1 > 0 && c2 > 0) : !(c1 < 0 && c2 < 0);
+      best = std::min(best, p + m_r + (in ? 0.0 : kTwoPi));
+    }
+  }
+  // LSR: t = angle(w1) - angle(w2) - alpha as the angle of one product, q = t - (beta - alpha).
+  p2 = -2 + d * d + 2 * cab + 2 * d * (sa + sb);
+  if (p2 >= -1e-10) {
+    const double p = std::sqrt(std::max(p2, 0.0));
+    const double w1x = d + sa + sb, w1y = -ca - cb;  // w2 = (p, -2)
+    const double z1x = w1x * p - 2.0 * w1y, z1y = w1y * p + 2.0 * w1x;
+    const double t = mod2pi(std::atan2(z1y * ca - z1x * sa, z1x * ca + z1y * sa));
+    double q = t - m;
+    if (q < 0.0) q += kTwoPi;
+    best = std::min(best, snap(t) + p + snap(q));
+  }
+  // RSL: t = alpha - (angle(w1) - angle(w2)), q = t + (beta - alpha).
+  p2 = -2 + d * d + 2 * cab - 2 * d * (sa + sb);
+  if (p2 >= -1e-10) {
+    const double p = std::sqrt(std::max(p2, 0.0));
+    const double w1x = d - sa - sb, w1y = ca + cb;  // w2 = (p, 2)
+    const double z1x = w1x * p + 2.0 * w1y, z1y = 2.0 * w1x - w1y * p;
+    const double t = mod2pi(std::atan2(ca * z1y + sa * z1x, ca * z1x - sa * z1y));
+    double q = t + m;
+    if (q >= kTwoPi) q -= kTwoPi;
+    best = std::min(best, snap(t) + p + snap(q));
+  }
+  // RLR and LRL exist only near the goal (d < 6.5): the reference's closed forms.
+  const double rlr = (6 - d * d + 2 * cab + 2 * d * (sa - sb)) / 8;
+  const double lrl = (6 - d * d + 2 * cab + 2 * d * (sb - sa)) / 8;
+  if (std::abs(rlr) <= 1 || std::abs(lrl) <= 1) {
+    Norm n{};
+    double alpha = 0, beta = 0;
+    normalise(a, b, radius, &n, &alpha, &beta);
+    for (const WordFn w : {kWords[4], kWords[5]}) {
+      double t, p, q;
+      if (w(n, alpha, beta, &t, &p, &q)) best = std::min(best, snap(t) + p + snap(q));
+    }
   }
   return best * radius;
 }

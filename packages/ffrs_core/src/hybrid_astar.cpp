@@ -189,6 +189,7 @@ struct HybridAStar::Impl {
   ClearanceCost ccost;
   bool charge = true;         // the clearance cost is charged in the current search
   Point2 zone_a{}, zone_b{};  // start and goal positions of the current search (no charge)
+  double goal_cos = 1.0, goal_sin = 0.0;  // of the current search's goal heading
 
   Impl(std::shared_ptr<const MapContext> m, std::shared_ptr<const CollisionChecker> c,
        const SearchParams& params, double k, double cs, std::shared_ptr<ObstacleHeuristic> hh)
@@ -283,13 +284,13 @@ struct HybridAStar::Impl {
            static_cast<std::uint64_t>(bx);
   }
 
-  // Checks a primitive from pose (x0, y0, yaw0); true when every `stride`-th sample and the end
-  // pose are free (the start pose itself is not checked). A stride > 1 can only accept more,
-  // which keeps a reachability set built with it a superset of the exact one. Samples that the
-  // clearance of an earlier one proves free are not checked (the same verdict).
-  bool primitive_free(double x0, double y0, double yaw0, const Primitive& pr,
+  // Checks a primitive from pose (x0, y0) with heading (c, s) = (cos, sin) of its yaw; true
+  // when every `stride`-th sample and the end pose are free (the start pose itself is not
+  // checked). A stride > 1 can only accept more, which keeps a reachability set built with it a
+  // superset of the exact one. Samples that the clearance of an earlier one proves free are not
+  // checked (the same verdict).
+  bool primitive_free(double x0, double y0, double c, double s, const Primitive& pr,
                       std::size_t stride = 1) const {
-    const double c = std::cos(yaw0), s = std::sin(yaw0);
     const std::size_t n = pr.samples.size();
     std::size_t free_until = 0;  // samples below this index are proven free
     for (std::size_t k = stride - 1; k < n + stride - 1; k += stride) {
@@ -482,11 +483,15 @@ struct HybridAStar::Impl {
   }
 
   double heuristic(double x, double y, double yaw, const Pose2D& goal) {
-    const double hd = dubins_distance({x, y, yaw}, goal, radius);
-    const double hg = h2d.cost(x, y);
+    return heuristic(x, y, yaw, std::cos(yaw), std::sin(yaw), goal);
+  }
+  // The same with the heading's cos and sin given (goal_cos, goal_sin: the goal's).
+  double heuristic(double x, double y, double yaw, double c, double s, const Pose2D& goal) {
     // Once the goal's backward-reachable set is known to be closed, states outside it are
     // dead ends (+inf).
     if (!in_reach(x, y, yaw)) return std::numeric_limits<double>::infinity();
+    const double hd = dubins_distance({x, y, yaw}, c, s, goal, goal_cos, goal_sin, radius);
+    const double hg = h2d.cost(x, y);
     return std::max(hd, hg);
   }
 
@@ -568,7 +573,7 @@ struct HybridAStar::Impl {
         const double g = q.g + pr.cost;
         if (!improves(b, g)) continue;
         if (!checker->pose_free_cs(rx, ry, c, sn) ||
-            !primitive_free(rx, ry, ryaw, pr, sparse_stride))
+            !primitive_free(rx, ry, c, sn, pr, sparse_stride))
           continue;
         open_bin(b, rx, ry, ryaw, g);
       }
@@ -668,6 +673,8 @@ struct HybridAStar::Impl {
       return res;
     }
 
+    goal_cos = std::cos(goal.yaw);
+    goal_sin = std::sin(goal.yaw);
     const double h0 = heuristic(start.x, start.y, start.yaw, goal);
     if (!std::isfinite(h0)) {
       res.status = SearchStatus::kNoPath;
@@ -844,6 +851,10 @@ struct HybridAStar::Impl {
           const Node& e = nodes[existing];
           if (e.closed || e.g <= g) continue;
         }
+        // The end heading turned from the base's (the last sample is the end pose).
+        const auto& end = pr.samples.back();
+        const double ec = c * end.cos_dyaw - s * end.sin_dyaw;
+        const double es = s * end.cos_dyaw + c * end.sin_dyaw;
         if (charge && ccost.enabled()) {
           // Clearance cost at the primitive's middle and end poses.
           const auto& mid = pr.samples[(pr.samples.size() - 1) / 2];
@@ -851,12 +862,11 @@ struct HybridAStar::Impl {
           const double my = base.y + s * mid.dx + c * mid.dy;
           const double mc = c * mid.cos_dyaw - s * mid.sin_dyaw;
           const double ms = s * mid.cos_dyaw + c * mid.sin_dyaw;
-          g +=
-              0.5 * pr.length * (pen(mx, my, mc, ms) + pen(nx, ny, std::cos(nyaw), std::sin(nyaw)));
+          g += 0.5 * pr.length * (pen(mx, my, mc, ms) + pen(nx, ny, ec, es));
           if (existing >= 0 && nodes[existing].g <= g) continue;
         }
-        if (!all_free && !primitive_free(base.x, base.y, base.yaw, pr)) continue;
-        const double h = heuristic(nx, ny, nyaw, goal);
+        if (!all_free && !primitive_free(base.x, base.y, c, s, pr)) continue;
+        const double h = heuristic(nx, ny, nyaw, ec, es, goal);
         if (!std::isfinite(h)) continue;
         const std::int32_t idx = static_cast<std::int32_t>(nodes.size());
         nodes.push_back({nx, ny, nyaw, g, item.node, pr.kappa, pr.length, b, false});

@@ -365,8 +365,8 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
     if (stage == stages - 1) return deadline;
     const auto now = clock::now();
     if (now >= deadline) return deadline;
-    return now + std::chrono::duration_cast<clock::duration>((deadline - now) *
-                                                             params_.normal_share);
+    return now +
+           std::chrono::duration_cast<clock::duration>((deadline - now) * params_.normal_share);
   };
   SearchResult sr = run_search(0, start, goal, stage_deadline(0), cancel, &segs);
   bool plain = false;

@@ -48,6 +48,39 @@ TEST(Dubins, KnownLengths) {
   EXPECT_NEAR(dubins_distance({0, 0, 0}, {5, 5, kPi / 2}, 5.0), kPi * 2.5, 1e-9);
 }
 
+// The rotation-based distance (two atan2 far from the goal) against the six words' closed forms:
+// random pairs near and far, headings on the grid the search uses (5 deg bins turned by exact
+// primitives) and aligned pairs, where an arc of about 0 or 2 pi decides.
+TEST(Dubins, FastDistanceMatchesTheClosedForms) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-60, 60), near(-12, 12), th(-kPi, kPi);
+  std::uniform_int_distribution<int> bin(-36, 36);
+  auto check = [](const Pose2D& a, const Pose2D& b, double r) {
+    const double ref = dubins_distance_reference(a, b, r);
+    ASSERT_NEAR(dubins_distance(a, b, r), ref, 1e-9 * (1.0 + ref))
+        << a.x << " " << a.y << " " << a.yaw << " -> " << b.x << " " << b.y << " " << b.yaw;
+    ASSERT_NEAR(dubins_distance(a, std::cos(a.yaw), std::sin(a.yaw), b, std::cos(b.yaw),
+                                std::sin(b.yaw), r),
+                ref, 1e-9 * (1.0 + ref));
+  };
+  for (int k = 0; k < 100000; ++k) {
+    const Pose2D a{u(rng), u(rng), th(rng)};
+    check(a, {u(rng), u(rng), th(rng)}, 5.26);
+    check(a, {a.x + near(rng), a.y + near(rng), th(rng)}, 5.26);
+    check(a, {a.x + near(rng), a.y + near(rng), bin(rng) * kPi / 36}, 5.26);
+  }
+  for (int k = 0; k < 2000; ++k) {
+    const double yaw = bin(rng) * kPi / 36, dist = 0.5 + std::abs(u(rng));
+    const Pose2D a{u(rng), u(rng), yaw};
+    const Pose2D ahead{a.x + dist * std::cos(yaw), a.y + dist * std::sin(yaw), yaw};
+    check(a, ahead, 5.0);  // straight ahead: LSL and RSR with arcs of 0
+    check(ahead, a, 5.0);  // straight behind
+    check(a, {a.x, a.y, yaw}, 5.0);
+    check(a, {a.x, a.y, normalize_angle(yaw + kPi)}, 5.0);
+  }
+  EXPECT_NEAR(dubins_distance({0, 0, 0}, {10, 0, 0}, 5.0), 10.0, 1e-12);
+}
+
 TEST(Dubins, RejectsNonFinite) {
   EXPECT_FALSE(dubins_shortest({std::nan(""), 0, 0}, {1, 1, 0}, 5.0).valid);
   EXPECT_FALSE(dubins_shortest({0, 0, 0}, {1, 1, 0}, -1.0).valid);

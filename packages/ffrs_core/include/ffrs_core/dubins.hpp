@@ -42,7 +42,16 @@ int dubins_all(const Pose2D& a, const Pose2D& b, double radius, std::array<Dubin
 /// @brief Shortest Dubins path (valid == false only for non-finite input).
 DubinsPath dubins_shortest(const Pose2D& a, const Pose2D& b, double radius);
 
-/// @brief Length [m] of the shortest Dubins path; a cheap call for heuristics.
+/// @brief Length [m] of the shortest Dubins path; a cheap call for heuristics (two atan2 far
+///        from the goal, against seven for the six words' closed forms).
 double dubins_distance(const Pose2D& a, const Pose2D& b, double radius);
+
+/// @brief dubins_distance() with the cosine and sine of both headings given (a search that
+///        turns its headings by rotations has them).
+double dubins_distance(const Pose2D& a, double cos_a, double sin_a, const Pose2D& b, double cos_b,
+                       double sin_b, double radius);
+
+/// @brief The same length from the six words' closed forms (Shkel & Lumelsky), for tests.
+double dubins_distance_reference(const Pose2D& a, const Pose2D& b, double radius);
 
 }  // namespace ffrs

@@ -31,9 +31,7 @@ ObstacleHeuristic::ObstacleHeuristic(std::shared_ptr<const MapContext> map, doub
           own_pass_[static_cast<std::size_t>(j / f_) * w_ + i / f_] = 1;
     pass_ = own_pass_.data();
   }
-  g_.resize(n);
-  stamp_.assign(n, 0);
-  closed_.assign(n, 0);
+  cells_.assign(n, Cell{});
 }
 
 void ObstacleHeuristic::set_clearance_cost(double desired, double weight, double lateral,
@@ -53,10 +51,10 @@ void ObstacleHeuristic::set_clearance_cost(double desired, double weight, double
     }
 }
 
-float ObstacleHeuristic::cell_penalty(int idx) const {
+float ObstacleHeuristic::cell_penalty(int i, int j, int idx) const {
   if (!charging_ || penalty_.empty() || penalty_[idx] == 0.0f) return 0.0f;
-  const double x = map_->grid.origin().x + (idx % w_ + 0.5) * res_;
-  const double y = map_->grid.origin().y + (idx / w_ + 0.5) * res_;
+  const double x = map_->grid.origin().x + (i + 0.5) * res_;
+  const double y = map_->grid.origin().y + (j + 0.5) * res_;
   const double z2 = end_zone_ * end_zone_;
   if ((x - zone_a_.x) * (x - zone_a_.x) + (y - zone_a_.y) * (y - zone_a_.y) < z2 ||
       (x - zone_b_.x) * (x - zone_b_.x) + (y - zone_b_.y) * (y - zone_b_.y) < z2)
@@ -69,8 +67,8 @@ void ObstacleHeuristic::reset(Point2 goal, Point2 start) {
   zone_b_ = goal;
   charging_ = charged_;
   ++gen_;
-  if (gen_ == 0) {  // wrapped: invalidate everything once every 2^32 goals
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+  if (gen_ > kGenMask) {  // wrapped: invalidate everything once every 2^31 goals
+    for (Cell& c : cells_) c.stamp = 0;
     gen_ = 1;
   }
   open_.clear();
@@ -81,15 +79,13 @@ void ObstacleHeuristic::reset(Point2 goal, Point2 start) {
   goal_valid_ = gi >= 0 && gj >= 0 && gi < w_ && gj < h_;
   if (!goal_valid_) return;
   const int idx = gj * w_ + gi;
-  stamp_[idx] = gen_;
-  closed_[idx] = 0;
-  g_[idx] = 0.0f;
+  cells_[idx] = {0.0f, gen_};
   open_.push_back({0.0f, idx});
 }
 
 double ObstacleHeuristic::settle(int target) {
-  auto octile = [this](int idx) {
-    const int dx = std::abs(idx % w_ - start_i_), dy = std::abs(idx / w_ - start_j_);
+  auto octile = [this](int ci, int cj) {
+    const int dx = std::abs(ci - start_i_), dy = std::abs(cj - start_j_);
     return res_ * (std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy));
   };
   static constexpr int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1};
@@ -99,12 +95,12 @@ double ObstacleHeuristic::settle(int target) {
     const Item it = open_.back();
     open_.pop_back();
     const int idx = it.idx;
-    if (closed_[idx] && stamp_[idx] == gen_) continue;
-    closed_[idx] = 1;
+    if (cells_[idx].stamp == (gen_ | kClosed)) continue;
+    cells_[idx].stamp = gen_ | kClosed;
     ++settled_;
     const int i = idx % w_, j = idx / w_;
-    const float gi = g_[idx];
-    const float pi = cell_penalty(idx);
+    const float gi = cells_[idx].g;
+    const float pi = cell_penalty(i, j, idx);
     for (int k = 0; k < 8; ++k) {
       const int ni = i + kDi[k], nj = j + kDj[k];
       if (ni < 0 || nj < 0 || ni >= w_ || nj >= h_) continue;
@@ -112,16 +108,16 @@ double ObstacleHeuristic::settle(int target) {
       if (!traversable(nidx)) continue;
       if (k >= 4 && (!traversable(j * w_ + ni) || !traversable(nj * w_ + i))) continue;
       float step = static_cast<float>(k < 4 ? res_ : kSqrt2 * res_);
-      if (charging_ && !penalty_.empty()) step *= 1.0f + 0.5f * (pi + cell_penalty(nidx));
+      if (charging_ && !penalty_.empty()) step *= 1.0f + 0.5f * (pi + cell_penalty(ni, nj, nidx));
       const float ng = gi + step;
-      if (stamp_[nidx] != gen_) {
-        stamp_[nidx] = gen_;
-        closed_[nidx] = 0;
-      } else if (closed_[nidx] || g_[nidx] <= ng) {
+      Cell& nc = cells_[nidx];
+      if ((nc.stamp & kGenMask) != gen_) {
+        nc.stamp = gen_;
+      } else if ((nc.stamp & kClosed) || nc.g <= ng) {
         continue;
       }
-      g_[nidx] = ng;
-      open_.push_back({static_cast<float>(ng + octile(nidx)), nidx});
+      nc.g = ng;
+      open_.push_back({static_cast<float>(ng + octile(ni, nj)), nidx});
       std::push_heap(open_.begin(), open_.end());
     }
     if (idx == target) return gi;
@@ -166,11 +162,11 @@ double ObstacleHeuristic::cost(double x, double y) {
   if (!inside(i, j)) return kUnreachable;
   const int idx = j * w_ + i;
   auto value = [this](int id) -> double {
-    if (stamp_[id] == gen_ && closed_[id]) return g_[id];
+    if (cells_[id].stamp == (gen_ | kClosed)) return cells_[id].g;
     return settle(id);
   };
   if (traversable(idx)) return value(idx);
-  if (stamp_[idx] == gen_ && closed_[idx]) return g_[idx];  // the goal cell itself
+  if (cells_[idx].stamp == (gen_ | kClosed)) return cells_[idx].g;  // the goal cell itself
   double best = kUnreachable;
   for (int dj = -2; dj <= 2; ++dj) {
     for (int di = -2; di <= 2; ++di) {

@@ -82,9 +82,16 @@ class ObstacleHeuristic {
   double res_ = 1.0;                            // [m] heuristic cell edge
   std::vector<std::uint8_t> own_pass_;          // block traversability when f_ > 1
   const std::uint8_t* pass_ = nullptr;          // traversable heuristic cells
-  std::vector<float> g_;
-  std::vector<std::uint32_t> stamp_;  // == gen_: this goal touched the cell (g_, closed_ valid)
-  std::vector<std::uint8_t> closed_;
+  // Per heuristic cell, in one array (a settled cell's neighbours touch one cache line each):
+  // the cost to the goal and the stamp, gen_ when this goal touched the cell (g valid) and
+  // gen_ | kClosed once it is settled.
+  struct Cell {
+    float g = 0.0f;
+    std::uint32_t stamp = 0;
+  };
+  static constexpr std::uint32_t kClosed = 0x80000000u;
+  static constexpr std::uint32_t kGenMask = 0x7fffffffu;
+  std::vector<Cell> cells_;
   std::uint32_t gen_ = 0;
   struct Item {
     float f;
@@ -92,12 +99,12 @@ class ObstacleHeuristic {
     bool operator<(const Item& o) const { return f > o.f; }
   };
   std::vector<Item> open_;
-  std::vector<float> penalty_;  // per heuristic cell; empty: no clearance cost
-  bool charged_ = true;         // penalty_ charged (set_clearance_charged)
-  bool charging_ = true;        // charged_ as of the last reset()
-  double end_zone_ = 0.0;       // [m]
-  Point2 zone_a_{}, zone_b_{};  // start and goal of the current query
-  float cell_penalty(int idx) const;
+  std::vector<float> penalty_;                      // per heuristic cell; empty: no clearance cost
+  bool charged_ = true;                             // penalty_ charged (set_clearance_charged)
+  bool charging_ = true;                            // charged_ as of the last reset()
+  double end_zone_ = 0.0;                           // [m]
+  Point2 zone_a_{}, zone_b_{};                      // start and goal of the current query
+  float cell_penalty(int i, int j, int idx) const;  // block (i, j), idx = j * w_ + i
   int start_i_ = 0, start_j_ = 0;
   std::size_t settled_ = 0;
   bool goal_valid_ = false;

@@ -409,7 +409,8 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
     // margin: the final retry would only repeat it.
     if (!retry || (stage == 2 && sr.enclosure_proof) || clock::now() >= deadline) break;
     std::vector<ArcSegment> retry_segs;
-    SearchResult tr = run_search(stage, start, goal, stage_deadline(stage), cancel, &retry_segs);
+    SearchResult tr = run_search(stage, start, goal, stage_deadline(stage), cancel, &retry_segs,
+                                 params_.retry_clearance_cost);
     tr.expansions += sr.expansions;
     tr.stage = stage;
     if (tr.status != SearchStatus::kOk)

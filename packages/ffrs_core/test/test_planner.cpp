@@ -141,6 +141,43 @@ TEST(Planner, MarginBlockedPassageIsSolvedByTheTightRetry) {
   EXPECT_EQ(no.status, PlanStatus::kNoPath) << no.reason;
 }
 
+// The retries leave the clearance cost out unless retry_clearance_cost says otherwise: past a
+// gap that only the tight margin passes, a block 0.4 m from the straight line is passed as
+// without the cost, and with the key the retry keeps more distance from it.
+TEST(Planner, RetriesChargeTheClearanceCostOnlyWhenAsked) {
+  GridMap g = gap_wall(120);
+  std::vector<std::uint8_t> cells(g.cells().begin(), g.cells().end());
+  for (int j = 180; j <= 185; ++j)
+    for (int i = 215; i <= 225; ++i) cells[g.index(i, j)] = 1;  // [21.5, 22.6] x [18.0, 18.6] m
+  std::string err;
+  auto ctx = std::make_shared<MapContext>(
+      *GridMap::create(g.width(), g.height(), 0.1, {0, 0}, std::move(cells), &err));
+  PlannerParams p;
+  p.tight_margin = 0.08;
+  p.search.time_budget = 20.0;  // outcomes, not the machine's speed, decide
+  const Pose2D s{4, 20.0, 0}, goal{27, 20.0, 0};
+  const PlanResult def = Planner(ctx, p).plan(s, goal);
+  ASSERT_EQ(def.status, PlanStatus::kOk) << def.reason;
+  PlannerParams off = p;
+  off.search.clearance_weight = 0.0;
+  const PlanResult plain = Planner(ctx, off).plan(s, goal);
+  ASSERT_EQ(plain.status, PlanStatus::kOk) << plain.reason;
+  EXPECT_DOUBLE_EQ(def.length, plain.length);
+  PlannerParams charged = p;
+  charged.retry_clearance_cost = true;
+  const PlanResult cost = Planner(ctx, charged).plan(s, goal);
+  ASSERT_EQ(cost.status, PlanStatus::kOk) << cost.reason;
+  expect_valid_path(*ctx, charged, cost, s, goal);
+  // Distance of the path's points from the block's top edge near it.
+  auto least_gap = [](const Path& path) {
+    double least = 1e9;
+    for (const Pose2D& q : path)
+      if (q.x > 20.0 && q.x < 24.0) least = std::min(least, q.y - 18.6);
+    return least;
+  };
+  EXPECT_GT(least_gap(cost.path), least_gap(def.path) + 0.1);
+}
+
 TEST(Planner, CentimetreGapIsSolvedByTheFinalRetry) {
   // 2.1 m: 5 cm on each side of the robot, below the tight retry's 0.10 m margin.
   auto ctx = test::make_context(gap_wall(240, 21));

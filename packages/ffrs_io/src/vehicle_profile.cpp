@@ -73,6 +73,7 @@ PlannerParamFields::PlannerParamFields(PlannerParams* params)
              {"clearance_compare_max", number(&p.clearance_compare_max)},
              {"final_retry", boolean(&p.final_retry)},
              {"final_margin", number(&p.final_margin)},
+             {"retry_clearance_cost", boolean(&p.retry_clearance_cost)},
              {"enclosure_erosion", number(&p.enclosure_erosion)},
              {"tight_margin", number(&p.tight_margin)},
              {"tight_step", number(&p.tight_step)},

@@ -191,37 +191,34 @@ double dubins_distance(const Pose2D& a, double cos_a, double sin_a, const Pose2D
   if ((m > 0.0 && m < kEdge) || m > kTwoPi - kEdge) return dubins_distance_reference(a, b, radius);
   const double m_r = m > 0.0 ? kTwoPi - m : 0.0;  // alpha - beta
   double best = 1e300;
-  // LSL: left arc alpha -> theta, straight, left arc theta -> beta.
+  // A word of two same-direction arcs around a straight of length p [radius units]: the arcs
+  // add up to `turn` (the heading change in their direction) when the tangent's direction lies
+  // between the two headings, where both signed sines s1, s2 (times p) are positive, else
+  // to a full turn more. False when a sine is about 0 (the reference decides).
+  auto same_turn = [&](double p, double s1, double s2, double turn) {
+    if (p < 1e-6) {  // the two circles coincide: one arc
+      best = std::min(best, turn + p);
+      return true;
+    }
+    if (std::abs(s1) < kEdge * p || std::abs(s2) < kEdge * p) return false;
+    const bool in = turn <= kPi ? (s1 > 0 && s2 > 0) : !(s1 < 0 && s2 < 0);
+    best = std::min(best, p + turn + (in ? 0.0 : kTwoPi));
+    return true;
+  };
+  // LSL: left arc alpha -> theta, straight, left arc theta -> beta; (vx, vy) points along the
+  // straight and has length p: sines of theta - alpha and beta - theta.
   double p2 = 2 + d * d - 2 * cab + 2 * d * (sa - sb);
   if (p2 >= -1e-10) {
-    const double p = std::sqrt(std::max(p2, 0.0));
-    if (p < 1e-6) {
-      best = std::min(best, m + p);
-    } else {
-      const double vx = d + sa - sb, vy = cb - ca;  // direction theta, length p
-      const double c1 = ca * vy - sa * vx;          // p sin(theta - alpha)
-      const double c2 = vx * sb - vy * cb;          // p sin(beta - theta)
-      if (std::abs(c1) < kEdge * p || std::abs(c2) < kEdge * p)
-        return dubins_distance_reference(a, b, radius);
-      const bool in = m <= kPi ? (c1 > 0 && c2 > 0) : !(c1 < 0 && c2 < 0);
-      best = std::min(best, p + m + (in ? 0.0 : kTwoPi));
-    }
+    const double vx = d + sa - sb, vy = cb - ca;
+    if (!same_turn(std::sqrt(std::max(p2, 0.0)), ca * vy - sa * vx, vx * sb - vy * cb, m))
+      return dubins_distance_reference(a, b, radius);
   }
-  // RSR: the mirror image, right arcs.
+  // RSR: the mirror image, right arcs: sines of alpha - theta and theta - beta.
   p2 = 2 + d * d - 2 * cab + 2 * d * (sb - sa);
   if (p2 >= -1e-10) {
-    const double p = std::sqrt(std::max(p2, 0.0));
-    if (p < 1e-6) {
-      best = std::min(best, m_r + p);
-    } else {
-      const double vx = d - sa + sb, vy = ca - cb;
-      const double c1 = vx * sa - vy * ca;  // p sin(alpha - theta)
-      const double c2 = cb * vy - sb * vx;  // p sin(theta - beta)
-      if (std::abs(c1) < kEdge * p || std::abs(c2) < kEdge * p)
-        return dubins_distance_reference(a, b, radius);
-      const bool in = m_r <= kPi ? (c1 > 0 && c2 > 0) : !(c1 < 0 && c2 < 0);
-      best = std::min(best, p + m_r + (in ? 0.0 : kTwoPi));
-    }
+    const double vx = d - sa + sb, vy = ca - cb;
+    if (!same_turn(std::sqrt(std::max(p2, 0.0)), vx * sa - vy * ca, cb * vy - sb * vx, m_r))
+      return dubins_distance_reference(a, b, radius);
   }
   // LSR: t = angle(w1) - angle(w2) - alpha as the angle of one product, q = t - (beta - alpha).
   p2 = -2 + d * d + 2 * cab + 2 * d * (sa + sb);

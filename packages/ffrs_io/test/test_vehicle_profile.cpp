@@ -60,6 +60,12 @@ TEST(VehicleProfile, BenchmarkProfilesLoad) {
   EXPECT_DOUBLE_EQ(band.params.search.clearance_tight, 0.6);
   EXPECT_DOUBLE_EQ(band.params.search.clearance_tight_weight, 10.0);
   EXPECT_DOUBLE_EQ(ffrs::PlannerParams{}.search.clearance_tight_weight, 0.0);
+  VehicleProfile light;
+  ASSERT_TRUE(load_vehicle_profile(profile_path("../bench/light_band"), &light, &err)) << err;
+  EXPECT_EQ(light.name, "light_band");
+  EXPECT_DOUBLE_EQ(light.params.search.clearance_weight, 0.5);
+  EXPECT_DOUBLE_EQ(light.params.search.clearance_tight, 0.5);
+  EXPECT_DOUBLE_EQ(light.params.search.clearance_tight_weight, 10.0);
 }
 
 TEST(VehicleProfile, ClearanceCompareKeysAreRead) {

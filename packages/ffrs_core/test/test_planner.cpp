@@ -150,8 +150,9 @@ TEST(Planner, RetriesChargeTheClearanceCostOnlyWhenAsked) {
   for (int j = 180; j <= 185; ++j)
     for (int i = 215; i <= 225; ++i) cells[g.index(i, j)] = 1;  // [21.5, 22.6] x [18.0, 18.6] m
   std::string err;
-  auto ctx = std::make_shared<MapContext>(
-      *GridMap::create(g.width(), g.height(), 0.1, {0, 0}, std::move(cells), &err));
+  auto grid = GridMap::create(g.width(), g.height(), 0.1, {0, 0}, std::move(cells), &err);
+  ASSERT_TRUE(grid) << err;
+  auto ctx = std::make_shared<MapContext>(std::move(*grid));
   PlannerParams p;
   p.tight_margin = 0.08;
   p.search.time_budget = 20.0;  // outcomes, not the machine's speed, decide

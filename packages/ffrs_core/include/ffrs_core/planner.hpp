@@ -64,10 +64,10 @@ struct PlannerParams {
   double final_margin = 0.03;  ///< [m]
   /// Whether the retries charge the search's clearance cost. Off by default: a retry runs where
   /// the normal search failed, mostly at a passage that only a smaller margin passes, so its
-  /// path grazes there whatever the cost (on public-congested 11 of the 18 paths from retries
-  /// kept a clearance of 0 with the cost), while the cost multiplies the retry's expansions
-  /// (public-congested query 43: 65,250 against 37,995; query 69: 231,000 against 158,000, over
-  /// the 1.5 s budget). See docs/benchmarks.md.
+  /// path grazes there whatever the cost (on public-congested 10 of the 18 paths from retries
+  /// had a clearance of 0 with the cost as without it), while the cost multiplies the retry's
+  /// expansions (public-congested query 43: 65,250 against 37,995; query 69: 231,000 against
+  /// 158,000, over the 1.5 s budget). See docs/benchmarks.md.
   bool retry_clearance_cost = false;
   /// The retries' enclosure checks use the footprint eroded by this much on every side [m], so
   /// that their one-pose-per-bin verdict "enclosed" does not miss centimetre passages.

@@ -188,7 +188,10 @@ double dubins_distance(const Pose2D& a, double cos_a, double sin_a, const Pose2D
   const double cb = cos_b * cphi + sin_b * sphi, sb = sin_b * cphi - cos_b * sphi;
   const double cab = ca * cb + sa * sb;
   const double m = mod2pi(b.yaw - a.yaw);  // beta - alpha
-  if ((m > 0.0 && m < kEdge) || m > kTwoPi - kEdge) return dubins_distance_reference(a, b, radius);
+  // Non-finite input or radius (the reference answers 0) and headings about equal go there.
+  if (!(radius > 0.0) || !std::isfinite(d) || !std::isfinite(m) || (m > 0.0 && m < kEdge) ||
+      m > kTwoPi - kEdge)
+    return dubins_distance_reference(a, b, radius);
   const double m_r = m > 0.0 ? kTwoPi - m : 0.0;  // alpha - beta
   double best = 1e300;
   // A word of two same-direction arcs around a straight of length p [radius units]: the arcs

@@ -79,6 +79,9 @@ TEST(Dubins, FastDistanceMatchesTheClosedForms) {
     check(a, {a.x, a.y, normalize_angle(yaw + kPi)}, 5.0);
   }
   EXPECT_NEAR(dubins_distance({0, 0, 0}, {10, 0, 0}, 5.0), 10.0, 1e-12);
+  EXPECT_EQ(dubins_distance({std::nan(""), 0, 0}, 1.0, 0.0, {10, 0, 0}, 1.0, 0.0, 5.0), 0.0);
+  EXPECT_EQ(dubins_distance({0, 0, 0}, 1.0, 0.0, {10, 5, 1.0}, std::cos(1.0), std::sin(1.0), -1.0),
+            0.0);
 }
 
 TEST(Dubins, RejectsNonFinite) {

@@ -482,10 +482,7 @@ struct HybridAStar::Impl {
     return total;
   }
 
-  double heuristic(double x, double y, double yaw, const Pose2D& goal) {
-    return heuristic(x, y, yaw, std::cos(yaw), std::sin(yaw), goal);
-  }
-  // The same with the heading's cos and sin given (goal_cos, goal_sin: the goal's).
+  // Heading (c, s) = (cos, sin) of yaw; goal_cos, goal_sin: the goal's.
   double heuristic(double x, double y, double yaw, double c, double s, const Pose2D& goal) {
     // Once the goal's backward-reachable set is known to be closed, states outside it are
     // dead ends (+inf).
@@ -675,7 +672,8 @@ struct HybridAStar::Impl {
 
     goal_cos = std::cos(goal.yaw);
     goal_sin = std::sin(goal.yaw);
-    const double h0 = heuristic(start.x, start.y, start.yaw, goal);
+    const double h0 =
+        heuristic(start.x, start.y, start.yaw, std::cos(start.yaw), std::sin(start.yaw), goal);
     if (!std::isfinite(h0)) {
       res.status = SearchStatus::kNoPath;
       res.reason = "goal is not connected to the start on the grid (no corridor wide enough)";

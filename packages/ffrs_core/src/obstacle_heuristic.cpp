@@ -51,7 +51,8 @@ void ObstacleHeuristic::set_clearance_cost(double desired, double weight, double
     }
 }
 
-float ObstacleHeuristic::cell_penalty(int i, int j, int idx) const {
+float ObstacleHeuristic::cell_penalty(int i, int j) const {
+  const int idx = j * w_ + i;
   if (!charging_ || penalty_.empty() || penalty_[idx] == 0.0f) return 0.0f;
   const double x = map_->grid.origin().x + (i + 0.5) * res_;
   const double y = map_->grid.origin().y + (j + 0.5) * res_;
@@ -100,7 +101,7 @@ double ObstacleHeuristic::settle(int target) {
     ++settled_;
     const int i = idx % w_, j = idx / w_;
     const float gi = cells_[idx].g;
-    const float pi = cell_penalty(i, j, idx);
+    const float pi = cell_penalty(i, j);
     for (int k = 0; k < 8; ++k) {
       const int ni = i + kDi[k], nj = j + kDj[k];
       if (ni < 0 || nj < 0 || ni >= w_ || nj >= h_) continue;
@@ -108,7 +109,7 @@ double ObstacleHeuristic::settle(int target) {
       if (!traversable(nidx)) continue;
       if (k >= 4 && (!traversable(j * w_ + ni) || !traversable(nj * w_ + i))) continue;
       float step = static_cast<float>(k < 4 ? res_ : kSqrt2 * res_);
-      if (charging_ && !penalty_.empty()) step *= 1.0f + 0.5f * (pi + cell_penalty(ni, nj, nidx));
+      if (charging_ && !penalty_.empty()) step *= 1.0f + 0.5f * (pi + cell_penalty(ni, nj));
       const float ng = gi + step;
       Cell& nc = cells_[nidx];
       if ((nc.stamp & kGenMask) != gen_) {

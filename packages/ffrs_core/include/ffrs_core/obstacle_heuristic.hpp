@@ -99,12 +99,12 @@ class ObstacleHeuristic {
     bool operator<(const Item& o) const { return f > o.f; }
   };
   std::vector<Item> open_;
-  std::vector<float> penalty_;                      // per heuristic cell; empty: no clearance cost
-  bool charged_ = true;                             // penalty_ charged (set_clearance_charged)
-  bool charging_ = true;                            // charged_ as of the last reset()
-  double end_zone_ = 0.0;                           // [m]
-  Point2 zone_a_{}, zone_b_{};                      // start and goal of the current query
-  float cell_penalty(int i, int j, int idx) const;  // block (i, j), idx = j * w_ + i
+  std::vector<float> penalty_;             // per heuristic cell; empty: no clearance cost
+  bool charged_ = true;                    // penalty_ charged (set_clearance_charged)
+  bool charging_ = true;                   // charged_ as of the last reset()
+  double end_zone_ = 0.0;                  // [m]
+  Point2 zone_a_{}, zone_b_{};             // start and goal of the current query
+  float cell_penalty(int i, int j) const;  // of block (i, j)
   int start_i_ = 0, start_j_ = 0;
   std::size_t settled_ = 0;
   bool goal_valid_ = false;

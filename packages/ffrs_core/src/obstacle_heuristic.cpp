@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "ffrs_core/clearance_cost.hpp"
 
@@ -36,6 +37,7 @@ ObstacleHeuristic::ObstacleHeuristic(std::shared_ptr<const MapContext> map, doub
 
 void ObstacleHeuristic::set_clearance_cost(double desired, double weight, double lateral,
                                            double end_zone, double tight, double tight_weight) {
+  zoned_.clear();
   penalty_.clear();
   end_zone_ = end_zone;
   if (!(desired > 0 && (weight > 0 || (tight > 0 && tight_weight > 0)))) return;
@@ -51,22 +53,38 @@ void ObstacleHeuristic::set_clearance_cost(double desired, double weight, double
     }
 }
 
-float ObstacleHeuristic::cell_penalty(int i, int j) const {
-  const int idx = j * w_ + i;
-  if (!charging_ || penalty_.empty() || penalty_[idx] == 0.0f) return 0.0f;
-  const double x = map_->grid.origin().x + (i + 0.5) * res_;
-  const double y = map_->grid.origin().y + (j + 0.5) * res_;
+void ObstacleHeuristic::restore_zones() {
+  for (const auto& [idx, pen] : zoned_) penalty_[idx] = pen;
+  zoned_.clear();
+}
+
+void ObstacleHeuristic::clear_zone(Point2 centre) {
+  // The blocks whose centre lies within end_zone_ of the centre (strictly).
   const double z2 = end_zone_ * end_zone_;
-  if ((x - zone_a_.x) * (x - zone_a_.x) + (y - zone_a_.y) * (y - zone_a_.y) < z2 ||
-      (x - zone_b_.x) * (x - zone_b_.x) + (y - zone_b_.y) * (y - zone_b_.y) < z2)
-    return 0.0f;
-  return penalty_[idx];
+  const Point2 o = map_->grid.origin();
+  const double fi = std::floor((centre.x - o.x) / res_), fj = std::floor((centre.y - o.y) / res_);
+  const double limit = 1 << 28;
+  if (!(std::abs(fi) < limit && std::abs(fj) < limit)) return;  // also NaN
+  const int ci = static_cast<int>(fi), cj = static_cast<int>(fj);
+  const int reach = static_cast<int>(std::min(std::ceil(end_zone_ / res_), limit)) + 1;
+  for (int j = std::max(0, cj - reach); j <= std::min(h_ - 1, cj + reach); ++j)
+    for (int i = std::max(0, ci - reach); i <= std::min(w_ - 1, ci + reach); ++i) {
+      const double x = o.x + (i + 0.5) * res_, y = o.y + (j + 0.5) * res_;
+      if ((x - centre.x) * (x - centre.x) + (y - centre.y) * (y - centre.y) >= z2) continue;
+      const std::int32_t idx = j * w_ + i;
+      if (penalty_[idx] == 0.0f) continue;
+      zoned_.emplace_back(idx, penalty_[idx]);
+      penalty_[idx] = 0.0f;
+    }
 }
 
 void ObstacleHeuristic::reset(Point2 goal, Point2 start) {
-  zone_a_ = start;
-  zone_b_ = goal;
-  charging_ = charged_;
+  restore_zones();
+  charging_ = charged_ && !penalty_.empty();
+  if (charging_ && end_zone_ > 0) {
+    clear_zone(start);
+    clear_zone(goal);
+  }
   ++gen_;
   if (gen_ > kGenMask) {  // wrapped: invalidate everything once every 2^31 goals
     for (Cell& c : cells_) c.stamp = 0;
@@ -81,7 +99,44 @@ void ObstacleHeuristic::reset(Point2 goal, Point2 start) {
   if (!goal_valid_) return;
   const int idx = gj * w_ + gi;
   cells_[idx] = {0.0f, gen_};
-  open_.push_back({0.0f, idx});
+  open_.push(0.0f, idx);
+}
+
+void ObstacleHeuristic::RadixQueue::clear() {
+  for (auto& b : buckets_) b.clear();
+  last_ = 0;
+  size_ = 0;
+}
+
+int ObstacleHeuristic::RadixQueue::bucket_of(std::uint32_t key, std::uint32_t last) {
+  const std::uint32_t d = key ^ last;
+  return d == 0 ? 0 : 32 - __builtin_clz(d);
+}
+
+void ObstacleHeuristic::RadixQueue::push(float f, std::int32_t idx) {
+  std::uint32_t key;
+  std::memcpy(&key, &f, sizeof key);
+  // Rounding of the float sums can put a key an ulp below the last pop: it is due now.
+  key = std::max(key, last_);
+  buckets_[bucket_of(key, last_)].push_back({key, idx});
+  ++size_;
+}
+
+std::int32_t ObstacleHeuristic::RadixQueue::pop() {
+  if (buckets_[0].empty()) {
+    int b = 1;
+    while (buckets_[b].empty()) ++b;
+    std::vector<Item>& from = buckets_[b];
+    std::uint32_t least = from.front().key;
+    for (const Item& it : from) least = std::min(least, it.key);
+    last_ = least;
+    for (const Item& it : from) buckets_[bucket_of(it.key, last_)].push_back(it);
+    from.clear();
+  }
+  const std::int32_t idx = buckets_[0].back().idx;
+  buckets_[0].pop_back();
+  --size_;
+  return idx;
 }
 
 double ObstacleHeuristic::settle(int target) {
@@ -91,25 +146,24 @@ double ObstacleHeuristic::settle(int target) {
   };
   static constexpr int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDj[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const float straight = static_cast<float>(res_), diagonal = static_cast<float>(kSqrt2 * res_);
+  const float* pen = charging_ ? penalty_.data() : nullptr;
   while (!open_.empty()) {
-    std::pop_heap(open_.begin(), open_.end());
-    const Item it = open_.back();
-    open_.pop_back();
-    const int idx = it.idx;
+    const int idx = open_.pop();
     if (cells_[idx].stamp == (gen_ | kClosed)) continue;
     cells_[idx].stamp = gen_ | kClosed;
     ++settled_;
     const int i = idx % w_, j = idx / w_;
     const float gi = cells_[idx].g;
-    const float pi = cell_penalty(i, j);
+    const float pi = pen ? pen[idx] : 0.0f;
     for (int k = 0; k < 8; ++k) {
       const int ni = i + kDi[k], nj = j + kDj[k];
       if (ni < 0 || nj < 0 || ni >= w_ || nj >= h_) continue;
       const int nidx = nj * w_ + ni;
       if (!traversable(nidx)) continue;
       if (k >= 4 && (!traversable(j * w_ + ni) || !traversable(nj * w_ + i))) continue;
-      float step = static_cast<float>(k < 4 ? res_ : kSqrt2 * res_);
-      if (charging_ && !penalty_.empty()) step *= 1.0f + 0.5f * (pi + cell_penalty(ni, nj));
+      float step = k < 4 ? straight : diagonal;
+      if (pen) step *= 1.0f + 0.5f * (pi + pen[nidx]);
       const float ng = gi + step;
       Cell& nc = cells_[nidx];
       if ((nc.stamp & kGenMask) != gen_) {
@@ -118,8 +172,7 @@ double ObstacleHeuristic::settle(int target) {
         continue;
       }
       nc.g = ng;
-      open_.push_back({static_cast<float>(ng + octile(ni, nj)), nidx});
-      std::push_heap(open_.begin(), open_.end());
+      open_.push(static_cast<float>(ng + octile(ni, nj)), nidx);
     }
     if (idx == target) return gi;
   }

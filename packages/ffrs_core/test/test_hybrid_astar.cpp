@@ -2,7 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <queue>
 
+#include "ffrs_core/clearance_cost.hpp"
 #include "ffrs_core/hybrid_astar.hpp"
 #include "test_util.hpp"
 
@@ -70,6 +73,93 @@ TEST(ObstacleHeuristic, BlocksOnFineMapsKeepDistancesAndUnreachability) {
   const double tc = tunnel_cells.cost(start.x, start.y);
   ASSERT_TRUE(std::isfinite(tc));
   EXPECT_NEAR(tunnel_blocks.cost(start.x, start.y), tc, 3.0);
+}
+
+// The lazy 2-D heuristic against a plain Dijkstra over the same grid and step costs (the
+// clearance penalty, its end zones, a search without it), written independently: every cell's
+// value, over several goals on one instance (the end zones of one query must not stay in the
+// next).
+TEST(ObstacleHeuristic, EqualsAPlainDijkstraWithTheClearanceCostAndItsEndZones) {
+  // 70 m x 50 m at 1 m with scattered blocks.
+  std::vector<std::array<int, 4>> blocks;
+  std::uint32_t seed = 7;
+  auto next = [&seed](int n) {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<int>((seed >> 8) % static_cast<std::uint32_t>(n));
+  };
+  for (int b = 0; b < 25; ++b) {
+    const int i = next(66), j = next(46);
+    blocks.push_back({i, i + next(4), j, j + next(4)});
+  }
+  auto ctx = test::make_context(test::make_grid(70, 50, 1.0, blocks));
+  const double clearance = 0.8, desired = 1.5, weight = 3.0, lateral = 1.0, zone = 4.0;
+  ObstacleHeuristic h(ctx, clearance);
+  h.set_clearance_cost(desired, weight, lateral, zone, 0.5, 10.0);
+  const auto trav = ctx->traversability(clearance);
+  const int w = 70, n = 70 * 50;
+  auto reference = [&](Point2 goal, Point2 start, bool charged) {
+    std::vector<double> pen(n, 0.0);
+    for (int k = 0; k < n; ++k) {
+      const double x = k % w + 0.5, y = k / w + 0.5;
+      const bool zoned =
+          std::hypot(x - start.x, y - start.y) < zone || std::hypot(x - goal.x, y - goal.y) < zone;
+      const double c = std::max(0.0, ctx->distance.distance(k % w, k / w) - lateral);
+      if (charged && !zoned)
+        pen[k] = static_cast<float>(clearance_penalty(c, desired, weight, 0.5, 10.0));
+    }
+    std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+    const int g = static_cast<int>(goal.y) * w + static_cast<int>(goal.x);
+    dist[g] = 0.0;
+    open.push({0.0, g});
+    while (!open.empty()) {
+      const auto [d, k] = open.top();
+      open.pop();
+      if (d > dist[k]) continue;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int i = k % w + di, j = k / w + dj;
+          if ((di == 0 && dj == 0) || i < 0 || j < 0 || i >= w || j >= 50) continue;
+          const int m = j * w + i;
+          if (!trav->pass[m]) continue;
+          if (di != 0 && dj != 0 && (!trav->pass[(k / w) * w + i] || !trav->pass[j * w + k % w]))
+            continue;
+          const double step = std::hypot(di, dj) * (1.0 + 0.5 * (pen[k] + pen[m]));
+          if (d + step < dist[m]) {
+            dist[m] = d + step;
+            open.push({dist[m], m});
+          }
+        }
+    }
+    return dist;
+  };
+  struct Query {
+    Point2 goal, start;
+    bool charged;
+  };
+  int compared = 0, finite = 0;
+  for (const Query& q :
+       {Query{{60.5, 40.5}, {5.5, 5.5}, true}, Query{{10.5, 45.5}, {65.5, 3.5}, true},
+        Query{{35.5, 25.5}, {2.5, 30.5}, false}, Query{{60.5, 40.5}, {5.5, 5.5}, true}}) {
+    if (!trav->pass[static_cast<int>(q.goal.y) * w + static_cast<int>(q.goal.x)]) continue;
+    h.set_clearance_charged(q.charged);
+    h.reset(q.goal, q.start);
+    const std::vector<double> ref = reference(q.goal, q.start, q.charged);
+    for (int k = 0; k < n; ++k) {
+      if (!trav->pass[k]) continue;
+      const double got = h.cost(k % w + 0.5, k / w + 0.5);
+      ++compared;
+      if (!std::isfinite(ref[k])) {
+        EXPECT_FALSE(std::isfinite(got)) << k;
+        continue;
+      }
+      ++finite;
+      ASSERT_NEAR(got, ref[k], 1e-4 * ref[k] + 1e-4) << "cell " << k << " goal " << q.goal.x;
+    }
+  }
+  EXPECT_GT(compared, 4 * 2000);
+  EXPECT_GT(finite, 4 * 2000);
 }
 
 TEST(HybridAStar, ReachesExactGoalWithBoundedCurvatureForwardOnly) {

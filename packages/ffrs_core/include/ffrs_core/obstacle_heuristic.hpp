@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "ffrs_core/collision_checker.hpp"
@@ -93,18 +94,36 @@ class ObstacleHeuristic {
   static constexpr std::uint32_t kGenMask = 0x7fffffffu;
   std::vector<Cell> cells_;
   std::uint32_t gen_ = 0;
-  struct Item {
-    float f;
-    std::int32_t idx;
-    bool operator<(const Item& o) const { return f > o.f; }
+  // The open list: a radix heap (Ahuja, Mehlhorn, Orlin and Tarjan, 1990) on the bits of the
+  // non-negative float f. The octile guide is consistent (every step costs at least its
+  // length), so the f popped never decreases, which the radix heap needs.
+  class RadixQueue {
+   public:
+    void clear();
+    bool empty() const { return size_ == 0; }
+    void push(float f, std::int32_t idx);
+    std::int32_t pop();  // an item of least f; not empty()
+
+   private:
+    struct Item {
+      std::uint32_t key;  // bits of f
+      std::int32_t idx;
+    };
+    static int bucket_of(std::uint32_t key, std::uint32_t last);
+    std::vector<Item> buckets_[33];
+    std::uint32_t last_ = 0;  // key of the last pop
+    std::size_t size_ = 0;
   };
-  std::vector<Item> open_;
-  std::vector<float> penalty_;             // per heuristic cell; empty: no clearance cost
-  bool charged_ = true;                    // penalty_ charged (set_clearance_charged)
-  bool charging_ = true;                   // charged_ as of the last reset()
-  double end_zone_ = 0.0;                  // [m]
-  Point2 zone_a_{}, zone_b_{};             // start and goal of the current query
-  float cell_penalty(int i, int j) const;  // of block (i, j)
+  RadixQueue open_;
+  std::vector<float> penalty_;  // per heuristic cell; empty: no clearance cost
+  bool charged_ = true;         // penalty_ charged (set_clearance_charged)
+  bool charging_ = true;        // charged_ as of the last reset() and penalty_ not empty
+  double end_zone_ = 0.0;       // [m]
+  // The cells of the current query's end zones, whose penalty is 0 until the next reset(), with
+  // the penalty they had.
+  std::vector<std::pair<std::int32_t, float>> zoned_;
+  void restore_zones();
+  void clear_zone(Point2 centre);
   int start_i_ = 0, start_j_ = 0;
   std::size_t settled_ = 0;
   bool goal_valid_ = false;

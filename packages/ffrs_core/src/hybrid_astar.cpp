@@ -853,6 +853,7 @@ struct HybridAStar::Impl {
         const auto& end = pr.samples.back();
         const double ec = c * end.cos_dyaw - s * end.sin_dyaw;
         const double es = s * end.cos_dyaw + c * end.sin_dyaw;
+        if (!all_free && !primitive_free(base.x, base.y, c, s, pr)) continue;
         if (charge && ccost.enabled()) {
           // Clearance cost at the primitive's middle and end poses.
           const auto& mid = pr.samples[(pr.samples.size() - 1) / 2];
@@ -863,7 +864,6 @@ struct HybridAStar::Impl {
           g += 0.5 * pr.length * (pen(mx, my, mc, ms) + pen(nx, ny, ec, es));
           if (existing >= 0 && nodes[existing].g <= g) continue;
         }
-        if (!all_free && !primitive_free(base.x, base.y, c, s, pr)) continue;
         const double h = heuristic(nx, ny, nyaw, ec, es, goal);
         if (!std::isfinite(h)) continue;
         const std::int32_t idx = static_cast<std::int32_t>(nodes.size());

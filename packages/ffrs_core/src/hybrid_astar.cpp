@@ -170,6 +170,7 @@ struct HybridAStar::Impl {
   // [m] upper bound on the path length of any footprint point along one primitive: a state with
   // more clearance than this has every primitive free without checking them.
   double prim_sweep = 0.0;
+  double check_sweep = 0.0;  // the same for the enclosure check's primitives and model
   ChunkedList<Node> nodes;
   std::vector<OpenItem> open;
   BinTable bins;
@@ -248,6 +249,7 @@ struct HybridAStar::Impl {
     // Poses at most 0.35 m apart: sparser than the model's own step, so the set can only grow (a
     // verdict "enclosed" stays sound) and a thin wall still stops the footprint.
     const int n = std::max(1, static_cast<int>(std::ceil(check_len / std::max(step, 0.35))));
+    check_sweep = check_len * (1.0 + k * enc_checker->corner_radius()) + 1e-6;
     for (int k2 = -levels; k2 <= levels; ++k2) {
       CheckPrimitive cp{};
       cp.kappa = k * k2 / levels;
@@ -558,6 +560,10 @@ struct HybridAStar::Impl {
       reach_nodes[qi].settled = true;
       ++n_settled;
       const ReachNode q = reach_nodes[qi];
+      // Far from obstacles every predecessor and its primitive to q are free (every footprint
+      // point of them lies within prim_sweep of q's footprint): the same verdict unchecked.
+      const bool all_free =
+          checker->clearance_bound(q.x, q.y, std::cos(q.yaw), std::sin(q.yaw)) > prim_sweep;
       for (const Primitive& pr : prims) {
         double ryaw = q.yaw - pr.end_dyaw;
         if (ryaw > kPi) ryaw -= kTwoPi;
@@ -569,8 +575,8 @@ struct HybridAStar::Impl {
         const std::uint64_t b = bin_of(rx, ry, ryaw);
         const double g = q.g + pr.cost;
         if (!improves(b, g)) continue;
-        if (!checker->pose_free_cs(rx, ry, c, sn) ||
-            !primitive_free(rx, ry, c, sn, pr, sparse_stride))
+        if (!all_free && (!checker->pose_free_cs(rx, ry, c, sn) ||
+                          !primitive_free(rx, ry, c, sn, pr, sparse_stride)))
           continue;
         open_bin(b, rx, ry, ryaw, g);
       }
@@ -609,6 +615,8 @@ struct HybridAStar::Impl {
       }
       const Pose2D q = back_queue[head++];
       const double qc = std::cos(q.yaw), qs = std::sin(q.yaw);
+      // Far from obstacles every check primitive from q is free: the same verdict unchecked.
+      const bool all_free = enc_checker->clearance_bound(q.x, q.y, qc, qs) > check_sweep;
       for (const CheckPrimitive& pr : check_prims) {
         // Driving the primitive backwards: a predecessor state that reaches q going forward.
         // Backwards the end offset mirrors along the heading and the rotation reverses.
@@ -619,8 +627,8 @@ struct HybridAStar::Impl {
         if (!enc_checker->map().grid.contains(r.x, r.y)) continue;
         const std::uint64_t b = check_bin_of(r.x, r.y, r.yaw);
         if (back_bins.find(b) >= 0) continue;
-        if (!arc_free(*enc_checker, q, qc, qs, pr.kappa, dir * pr.length, pr.n, pr.step_cos,
-                      dir * pr.step_sin))
+        if (!all_free && !arc_free(*enc_checker, q, qc, qs, pr.kappa, dir * pr.length, pr.n,
+                                   pr.step_cos, dir * pr.step_sin))
           continue;
         if (b == start_bin) {
           *visited = back_bins.size();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <queue>
 #include <sstream>
@@ -55,13 +56,18 @@ std::vector<float> geodesic(const MapContext& map, Point2 from, double clearance
   std::vector<float> d(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
   const int si = g.cell_x(from.x), sj = g.cell_y(from.y);
   if (!g.in_bounds(si, sj)) return d;
-  auto ok = [&](int i, int j) {
-    if (!g.in_bounds(i, j) || g.blocked(i, j) || map.distance.distance(i, j) < clearance)
-      return false;
-    if (keep_out_r <= 0) return true;
-    const Point2 c = g.cell_center(i, j);
-    return std::hypot(c.x - keep_out.x, c.y - keep_out.y) >= keep_out_r;
-  };
+  // The cells that may be entered, decided once per cell.
+  std::vector<std::uint8_t> pass(static_cast<std::size_t>(w) * h, 0);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      if (g.blocked(i, j) || map.distance.distance(i, j) < clearance) continue;
+      if (keep_out_r > 0) {
+        const Point2 c = g.cell_center(i, j);
+        if (std::hypot(c.x - keep_out.x, c.y - keep_out.y) < keep_out_r) continue;
+      }
+      pass[g.index(i, j)] = 1;
+    }
+  auto ok = [&](int i, int j) { return g.in_bounds(i, j) && pass[g.index(i, j)] != 0; };
   using Item = std::pair<float, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   d[g.index(si, sj)] = 0.0f;

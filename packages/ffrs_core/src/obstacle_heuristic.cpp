@@ -131,7 +131,12 @@ std::int32_t ObstacleHeuristic::RadixQueue::pop() {
     for (const Item& it : from) least = std::min(least, it.key);
     last_ = least;
     for (const Item& it : from) buckets_[bucket_of(it.key, last_)].push_back(it);
-    from.clear();
+    // Its items moved to lower buckets: a large bucket gives its storage back, so that the
+    // buckets together hold about what is open, not each its own high-water mark.
+    if (from.capacity() > kKeepItems)
+      std::vector<Item>().swap(from);
+    else
+      from.clear();
   }
   const std::int32_t idx = buckets_[0].back().idx;
   buckets_[0].pop_back();

@@ -110,6 +110,7 @@ class ObstacleHeuristic {
       std::int32_t idx;
     };
     static int bucket_of(std::uint32_t key, std::uint32_t last);
+    static constexpr std::size_t kKeepItems = 4096;  // a bucket's storage kept when emptied
     std::vector<Item> buckets_[33];
     std::uint32_t last_ = 0;  // key of the last pop
     std::size_t size_ = 0;

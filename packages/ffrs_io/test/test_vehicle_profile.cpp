@@ -113,9 +113,9 @@ TEST(VehicleProfile, ShortcutKeysAreReadAndRangeChecked) {
   VehicleProfile v;
   std::string err;
   ASSERT_TRUE(parse_vehicle_profile(
-      "planner: {search: {shortcut_passes: 3, shortcut_gentle_factor: 1.5}}\n", &v, &err))
+      "planner: {search: {shortcut_passes: 5, shortcut_gentle_factor: 1.5}}\n", &v, &err))
       << err;
-  EXPECT_EQ(v.params.search.shortcut_passes, 3);
+  EXPECT_EQ(v.params.search.shortcut_passes, 5);
   EXPECT_DOUBLE_EQ(v.params.search.shortcut_gentle_factor, 1.5);
   // A gentle factor of 1 or less means the search radius only; it is allowed.
   ASSERT_TRUE(parse_vehicle_profile("planner: {search: {shortcut_gentle_factor: 0}}\n", &v, &err))

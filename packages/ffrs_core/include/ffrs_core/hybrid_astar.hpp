@@ -70,8 +70,8 @@ struct SearchParams {
   /// Shorten the found path with collision-free Dubins shortcuts between its segment
   /// boundaries (at most `shortcut_checks` collision-checked candidates in all).
   bool shortcut = true;
-  int shortcut_checks = 200;
-  int shortcut_passes = 2;  ///< passes over the chain (each on the last's result)
+  int shortcut_checks = 600;
+  int shortcut_passes = 3;  ///< passes over the chain (each on the last's result)
   /// Radius of the first candidate of a pair, times the search radius (gentle arcs); then the
   /// search radius itself. 1 (or less): the search radius only.
   double shortcut_gentle_factor = 2.0;

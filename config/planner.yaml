@@ -52,7 +52,7 @@ planner:
     curvature_steps: 2
     clearance: 1.0        # [m] desired footprint clearance, a soft cost (0: off)
     clearance_soft: 0.5   # [m] the cost starts this far above the desired clearance
-    clearance_weight: 3.0 # extra cost per metre at zero clearance, times the length
+    clearance_weight: 1.0 # extra cost per metre at zero clearance, times the length
     clearance_tight: 0.0  # [m] a tight band below this clearance (0: none; config/bench/tight_band.yaml)
     clearance_tight_weight: 0.0  # its extra cost per metre at zero clearance, times the length
     clearance_end_zone: 4.0  # [m] not charged this close to the start and goal

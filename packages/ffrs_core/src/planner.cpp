@@ -148,6 +148,17 @@ bool validate(const PlannerParams& p, std::string* error) {
   if (!(p.normal_share > 0 && p.normal_share <= 1)) return fail("normal_share must be in (0, 1]");
   if (!(p.clearance_compare_gain >= 0 && p.clearance_compare_gain <= 10))
     return fail("clearance_compare_gain must be in [0, 10]");
+  if (!(p.repair_margin >= 0 && p.repair_margin <= 5))
+    return fail("repair_margin must be in [0, 5] m");
+  if (!(p.repair_window > 0 && p.repair_window <= 1000))
+    return fail("repair_window must be in (0, 1000] m");
+  if (!(p.repair_end_zone >= 0 && p.repair_end_zone <= 1000))
+    return fail("repair_end_zone must be in [0, 1000] m");
+  if (!(p.repair_extra >= 0 && p.repair_extra <= 10))
+    return fail("repair_extra must be in [0, 10]");
+  if (!(p.repair_time >= 0 && p.repair_time <= 100)) return fail("repair_time must be in [0, 100]");
+  if (!(p.repair_time_max >= 0 && p.repair_time_max <= 10))
+    return fail("repair_time_max must be in [0, 10] s");
   if (!(p.clearance_compare_density >= 0 && p.clearance_compare_density <= 1e6))
     return fail("clearance_compare_density must be in [0, 1e6] 1/m");
   if (!(p.clearance_compare_time >= 0 && p.clearance_compare_time <= 10))
@@ -245,6 +256,15 @@ Planner::Planner(std::shared_ptr<const MapContext> map, const PlannerParams& par
       final_search_ = make(params_.final_margin, tp, &final_checker_);
     }
   }
+  if (params_.repair_margin > params_.collision_margin) {
+    SearchParams rp = params_.search;
+    rp.backward_after = 0;
+    rp.enclosure_check_after = 500;  // a stretch the margin cannot pass fails early
+    rp.max_expansions = std::min(rp.max_expansions, 20000);
+    repair_checker_ = std::make_shared<CollisionChecker>(map_, f, params_.repair_margin);
+    repair_search_ = std::make_unique<HybridAStar>(
+        map_, repair_checker_, rp, ksearch, check_step_for(params_.repair_margin), heuristic);
+  }
   SmootherParams sp = params_.smoother;
   sp.kappa_max = (1.0 - params_.smoother_kappa_margin) * kmax;
   sp.kappa_limit = 0.995 * kmax;
@@ -286,6 +306,94 @@ Path to_path(const std::vector<Point2>& pts, const Pose2D& start, const Pose2D& 
   return p;
 }
 }  // namespace
+
+namespace {
+// Pose at arc length s [m] along a chain from `start` (clamped to the chain).
+Pose2D chain_pose(const Pose2D& start, const std::vector<ArcSegment>& segs, double s) {
+  Pose2D p = start;
+  for (const ArcSegment& g : segs) {
+    if (s <= g.length) return propagate(p, g.kappa, std::max(0.0, s));
+    p = propagate(p, g.kappa, g.length);
+    s -= g.length;
+  }
+  return p;
+}
+// The chain's segments over arc length [a, b] [m] (the segments cut at a and b).
+std::vector<ArcSegment> chain_part(const std::vector<ArcSegment>& segs, double a, double b) {
+  std::vector<ArcSegment> out;
+  double s0 = 0.0;
+  for (const ArcSegment& g : segs) {
+    const double s1 = s0 + g.length;
+    const double lo = std::max(a, s0), hi = std::min(b, s1);
+    if (hi - lo > 1e-9) out.push_back({g.kappa, hi - lo});
+    s0 = s1;
+  }
+  return out;
+}
+}  // namespace
+
+int Planner::repair_grazes(const Pose2D& start, std::vector<ArcSegment>* segs,
+                           std::chrono::steady_clock::time_point t0,
+                           std::chrono::steady_clock::time_point deadline, const CancelFn& cancel) {
+  using clock = std::chrono::steady_clock;
+  const double total = total_length(*segs);
+  const double zone = params_.repair_end_zone, window = params_.repair_window;
+  if (total <= 2.0 * zone) return 0;
+  // Stretches [first, last] of grazing poses, sampled every 0.2 m; stretches closer than the
+  // window share one repair.
+  std::vector<std::pair<double, double>> grazes;
+  const int n = static_cast<int>(std::ceil((total - 2.0 * zone) / 0.2));
+  const double step = (total - 2.0 * zone) / std::max(1, n);
+  Pose2D seg_start = start;  // pose at arc length s0, the start of segment k
+  double s0 = 0.0;
+  std::size_t k = 0;
+  for (int q = 0; q <= n; ++q) {
+    const double s = zone + step * q;
+    while (k + 1 < segs->size() && s > s0 + (*segs)[k].length) {
+      seg_start = propagate(seg_start, (*segs)[k].kappa, (*segs)[k].length);
+      s0 += (*segs)[k].length;
+      ++k;
+    }
+    if (repair_checker_->pose_free(propagate(seg_start, (*segs)[k].kappa, s - s0))) continue;
+    if (!grazes.empty() && s - grazes.back().second < 2.0 * window)
+      grazes.back().second = s;
+    else
+      grazes.push_back({s, s});
+  }
+  int repaired = 0;
+  // From the last stretch back, so that the arc lengths of the ones before stay valid.
+  for (auto it = grazes.rbegin(); it != grazes.rend(); ++it) {
+    const double len = total_length(*segs);
+    // Ends: the nearest poses the margin leaves free, at most a window farther out.
+    double a = std::max(0.0, it->first - window), b = std::min(len, it->second + window);
+    while (a > 0.0 && a > it->first - 2.0 * window &&
+           !repair_checker_->pose_free(chain_pose(start, *segs, a)))
+      a = std::max(0.0, a - 1.0);
+    while (b < len && b < it->second + 2.0 * window &&
+           !repair_checker_->pose_free(chain_pose(start, *segs, b)))
+      b = std::min(len, b + 1.0);
+    const Pose2D pa = chain_pose(start, *segs, a), pb = chain_pose(start, *segs, b);
+    if (!repair_checker_->pose_free(pa) || !repair_checker_->pose_free(pb)) continue;
+    const auto now = clock::now();
+    if (now >= deadline) break;
+    const double spent = std::chrono::duration<double>(now - t0).count();
+    const auto dl = std::min(
+        deadline,
+        now + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(
+                  std::clamp(params_.repair_time * spent, std::min(0.005, params_.repair_time_max),
+                             params_.repair_time_max))));
+    const SearchResult rs = repair_search_->search(pa, pb, dl, cancel, true);
+    if (rs.status != SearchStatus::kOk) continue;
+    if (rs.length > (b - a) * (1.0 + params_.repair_extra) + 1.0) continue;
+    std::vector<ArcSegment> out = chain_part(*segs, 0.0, a);
+    out.insert(out.end(), rs.segments.begin(), rs.segments.end());
+    const std::vector<ArcSegment> rest = chain_part(*segs, b, len);
+    out.insert(out.end(), rest.begin(), rest.end());
+    *segs = std::move(out);
+    ++repaired;
+  }
+  return repaired;
+}
 
 SearchResult Planner::run_search(int stage, const Pose2D& start, const Pose2D& goal,
                                  std::chrono::steady_clock::time_point deadline,
@@ -418,6 +526,8 @@ PlanResult Planner::plan_impl(const Pose2D& start, const Pose2D& goal, const Can
     sr = std::move(tr);
     segs = std::move(retry_segs);
   }
+  if (sr.status == SearchStatus::kOk && sr.stage == 0 && repair_search_)
+    r.repairs = repair_grazes(start, &segs, t0, stage_deadline(0), cancel);
   r.expansions = sr.expansions;
   r.plain_search = plain;
   r.search_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();

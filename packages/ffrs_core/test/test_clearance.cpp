@@ -3,6 +3,7 @@
 // room while still passing where there is none.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -117,6 +118,7 @@ TEST(SearchClearance, TheTightBandLiftsAGrazeThatTheDesiredBandLeaves) {
   const Pose2D s{10, 12.8, 0}, g{90, 12.8, 0};
   PlannerParams off, tight, defaults;
   off.search.clearance = 0.0;
+  off.repair_margin = 0.0;  // the graze repair (tested below) would lift the plain path too
   tight.search.clearance_weight = 0.0;
   tight.search.clearance_tight = 0.6;
   tight.search.clearance_tight_weight = 10.0;
@@ -160,11 +162,17 @@ TEST(SearchClearance, KeepsItsDistanceWhereThereIsRoomAndPassesWhereThereIsNone)
     EXPECT_EQ(r.status, PlanStatus::kOk) << r.reason;
     return evaluate_path(ctx->grid, Footprint{}, 0.2, r.path, s, g);
   };
-  const PathEvaluation e_on = run(on), e_off = run(off);
+  PlannerParams heavy = on;
+  heavy.search.clearance_weight = 3.0;
+  const PathEvaluation e_on = run(on), e_off = run(off), e_heavy = run(heavy);
   EXPECT_FALSE(e_on.erroneous);
   EXPECT_LT(e_off.clearance, 1.0);  // 0.75 m: past the block's corner
-  EXPECT_GE(e_on.clearance, 1.0);
+  // The default weight keeps the path off the block (0.5 m and more); a heavier one keeps the
+  // desired 1 m.
+  EXPECT_GE(e_on.clearance, 0.5);
+  EXPECT_GE(e_heavy.clearance, 1.0);
   EXPECT_LT(e_on.length_ratio, 1.15);
+  EXPECT_LT(e_heavy.length_ratio, 1.15);
   // Soft: the only way is a 2.5 m gap between the block (y <= 16) and a second one (y >= 18.5).
   auto tight = test::make_context(road_with_block(19));
   const Pose2D s2{20, 17.25, 0}, g2{100, 17.25, 0};
@@ -259,6 +267,74 @@ TEST(SearchClearance, TheComparisonKeepsThePathThatCostsLess) {
   bad.clearance_compare_density = -1.0;
   EXPECT_NE(Planner(ctx, bad).plan(s, g).reason.find("clearance_compare_density"),
             std::string::npos);
+}
+
+TEST(GrazeRepair, LiftsAGrazeOfTheSearchPathAndLeavesTheRestOfThePath) {
+  // The map of the tight-band test: the path of the search without the cost passes the step at
+  // 0.3 m. The repair searches the stretch around it again with a 0.55 m margin; the path then
+  // keeps 0.5 m, a little longer, and agrees with the unrepaired one away from the step.
+  auto ctx =
+      test::make_context(test::make_grid(200, 80, 0.5, {{0, 199, 20, 21}, {96, 104, 22, 22}}));
+  const Pose2D s{10, 12.8, 0}, g{90, 12.8, 0};
+  PlannerParams plain, repaired;
+  plain.search.clearance = 0.0;
+  plain.repair_margin = 0.0;
+  repaired.search.clearance = 0.0;
+  const PlanResult r0 = Planner(ctx, plain).plan(s, g);
+  const PlanResult r1 = Planner(ctx, repaired).plan(s, g);
+  ASSERT_EQ(r0.status, PlanStatus::kOk) << r0.reason;
+  ASSERT_EQ(r1.status, PlanStatus::kOk) << r1.reason;
+  const PathEvaluation e0 = evaluate_path(ctx->grid, Footprint{}, 0.2, r0.path, s, g);
+  const PathEvaluation e1 = evaluate_path(ctx->grid, Footprint{}, 0.2, r1.path, s, g);
+  EXPECT_EQ(r0.repairs, 0);
+  EXPECT_EQ(r1.repairs, 1);
+  EXPECT_LT(e0.clearance, 0.5);
+  EXPECT_GE(e1.clearance, 0.5);
+  EXPECT_FALSE(e1.erroneous);
+  EXPECT_GT(r1.length, r0.length);
+  EXPECT_LT(r1.length, r0.length + 3.0);
+  // Far from the step (x < 30: more than a window before it) the raw paths coincide: every
+  // point of the repaired one lies on the unrepaired polyline.
+  auto off_polyline = [&](const Pose2D& p) {
+    double best = 1e9;
+    for (std::size_t k = 0; k + 1 < r0.raw_path.size(); ++k) {
+      const Pose2D& a = r0.raw_path[k];
+      const Pose2D& b = r0.raw_path[k + 1];
+      const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+      const double t =
+          l2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+      best = std::min(best, std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy));
+    }
+    return best;
+  };
+  int compared = 0;
+  for (const Pose2D& p : r1.raw_path) {
+    if (p.x > 30.0) break;
+    EXPECT_LT(off_polyline(p), 0.01) << p.x << ", " << p.y;
+    ++compared;
+  }
+  EXPECT_GT(compared, 20);
+}
+
+TEST(GrazeRepair, KeepsThePathWhereOnlyATightPassageLeads) {
+  // Through the 2.5 m gap (0.25 m each side) no 0.55 m margin passes: the path comes unrepaired.
+  auto tight = test::make_context(road_with_block(19));
+  const Pose2D s{20, 17.25, 0}, g{100, 17.25, 0};
+  const PlanResult r = Planner(tight, PlannerParams{}).plan(s, g);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_EQ(r.repairs, 0);
+  EXPECT_LT(evaluate_path(tight->grid, Footprint{}, 0.2, r.path, s, g).clearance, 0.5);
+  // Bad settings are named.
+  for (auto set : {+[](PlannerParams* p) { p->repair_margin = -1.0; },
+                   +[](PlannerParams* p) { p->repair_window = 0.0; },
+                   +[](PlannerParams* p) { p->repair_end_zone = std::nan(""); },
+                   +[](PlannerParams* p) { p->repair_extra = -0.1; },
+                   +[](PlannerParams* p) { p->repair_time = 1e9; },
+                   +[](PlannerParams* p) { p->repair_time_max = -1.0; }}) {
+    PlannerParams bad;
+    set(&bad);
+    EXPECT_NE(Planner(tight, bad).plan(s, g).reason.find("repair_"), std::string::npos);
+  }
 }
 
 }  // namespace

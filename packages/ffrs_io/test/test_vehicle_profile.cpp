@@ -109,6 +109,24 @@ TEST(VehicleProfile, OmittedKeysKeepTheStartingValues) {
   EXPECT_DOUBLE_EQ(v.params.robot.footprint.length, ffrs::PlannerParams{}.robot.footprint.length);
 }
 
+TEST(VehicleProfile, GrazeRepairKeysAreReadAndRangeChecked) {
+  VehicleProfile v;
+  std::string err;
+  ASSERT_TRUE(parse_vehicle_profile(
+      "planner: {repair_margin: 0.8, repair_window: 20, repair_end_zone: 3, repair_extra: 0.3, "
+      "repair_time: 0.25, repair_time_max: 0.05}\n",
+      &v, &err))
+      << err;
+  EXPECT_DOUBLE_EQ(v.params.repair_margin, 0.8);
+  EXPECT_DOUBLE_EQ(v.params.repair_window, 20.0);
+  EXPECT_DOUBLE_EQ(v.params.repair_end_zone, 3.0);
+  EXPECT_DOUBLE_EQ(v.params.repair_extra, 0.3);
+  EXPECT_DOUBLE_EQ(v.params.repair_time, 0.25);
+  EXPECT_DOUBLE_EQ(v.params.repair_time_max, 0.05);
+  EXPECT_FALSE(parse_vehicle_profile("planner: {repair_margin: -1}\n", &v, &err));
+  EXPECT_NE(err.find("repair_margin"), std::string::npos) << err;
+}
+
 TEST(VehicleProfile, ShortcutKeysAreReadAndRangeChecked) {
   VehicleProfile v;
   std::string err;

@@ -219,9 +219,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   ffrs::io::write_paths_csv_header(paths, &err);
-  summary
-      << "id,status,time_ms,planner_status,source,length_m,expansions,search_ms,smooth_ms,"
-         "smoother_iterations,smoother_stop,clearance_m,clearance_short_at_m,plain_search,reason\n";
+  summary << "id,status,time_ms,planner_status,source,length_m,expansions,search_ms,smooth_ms,"
+             "smoother_iterations,smoother_stop,clearance_m,clearance_short_at_m,plain_search,"
+             "repairs,reason\n";
   ffrs::RunAccumulator acc(params.robot.kappa_max, params.search.clearance);
   std::map<std::string, int> failures;
   std::vector<double> iterations;  // accepted smoother iterations of the returned paths
@@ -244,7 +244,8 @@ int main(int argc, char** argv) {
     if (std::isfinite(e.clearance)) summary << e.clearance;  // empty: no path or a collision
     summary << ",";
     if (std::isfinite(e.clearance_short_at)) summary << e.clearance_short_at;
-    summary << "," << (r.plain_search ? 1 : 0) << "," << csv_escape(r.reason) << "\n";
+    summary << "," << (r.plain_search ? 1 : 0) << "," << r.repairs << "," << csv_escape(r.reason)
+            << "\n";
     if (st == "ok") {
       ffrs::io::write_paths_csv_rows(paths, queries[k].id, r.path, &err);
       acc.add(&e, outcomes[k].wall_ms);

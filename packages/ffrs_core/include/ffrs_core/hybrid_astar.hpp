@@ -85,7 +85,7 @@ struct SearchParams {
   /// collision: the hard margin is the checker's.
   double clearance = 1.0;
   double clearance_soft = 0.5;
-  double clearance_weight = 3.0;
+  double clearance_weight = 1.0;
   /// A second, tight band (clearance_cost.hpp): below `clearance_tight` [m] (at most the
   /// desired clearance plus `clearance_soft`; 0: off) a further `clearance_tight_weight` times
   /// ((t - c) / t)^2 per metre, for the grazes that a path's minimum clearance counts.

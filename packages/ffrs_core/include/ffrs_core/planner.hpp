@@ -69,6 +69,22 @@ struct PlannerParams {
   /// expansions (public-congested query 43: 65,250 against 37,995; query 69: 231,000 against
   /// 158,000, over the 1.5 s budget). See docs/benchmarks.md.
   bool retry_clearance_cost = false;
+  /// Graze repair of the normal search's path: where the footprint grown by `repair_margin`
+  /// [m] meets an obstacle (more than `repair_end_zone` [m] of path from either end, where the
+  /// query's own poses may stand close to one), the stretch from `repair_window` [m] before to
+  /// `repair_window` after it is searched again with that margin (the clearance cost on), and
+  /// the new piece replaces it when it is at most `repair_extra` (a fraction) plus 1 m longer.
+  /// Each repair search may run for `repair_time` times the time the request took so far, at
+  /// least 5 ms and at most `repair_time_max` [s], within the normal search's share of the
+  /// budget. The clearance cost prices
+  /// distance over the whole path; this acts on the grazes that a path's minimum clearance
+  /// counts, without charging the rest of the path for them. 0 margin: off.
+  double repair_margin = 0.55;   ///< [m]
+  double repair_window = 12.0;   ///< [m]
+  double repair_end_zone = 5.0;  ///< [m]
+  double repair_extra = 0.15;
+  double repair_time = 0.5;
+  double repair_time_max = 0.02;  ///< [s]
   /// The retries' enclosure checks use the footprint eroded by this much on every side [m], so
   /// that their one-pose-per-bin verdict "enclosed" does not miss centimetre passages.
   double enclosure_erosion = 0.05;
@@ -133,6 +149,7 @@ struct PlanResult {
   double length = 0.0;  ///< [m]
   /// The path comes from the search without the clearance cost (clearance_compare).
   bool plain_search = false;
+  int repairs = 0;  ///< stretches replaced by the graze repair (PlannerParams::repair_margin)
 };
 
 /// @brief Plans on one map. Reuses its buffers: one instance per thread; the MapContext may be
@@ -171,6 +188,13 @@ class Planner {
   std::unique_ptr<HybridAStar> tight_search_;
   std::shared_ptr<const CollisionChecker> final_checker_;
   std::unique_ptr<HybridAStar> final_search_;
+  std::shared_ptr<const CollisionChecker> repair_checker_;
+  std::unique_ptr<HybridAStar> repair_search_;
+  /// Graze repair (PlannerParams::repair_margin) of a chain from `start`; returns the number of
+  /// stretches replaced.
+  int repair_grazes(const Pose2D& start, std::vector<ArcSegment>* segments,
+                    std::chrono::steady_clock::time_point t0,
+                    std::chrono::steady_clock::time_point deadline, const CancelFn& cancel);
   std::unique_ptr<Smoother> smoother_;
 };
 

@@ -42,6 +42,8 @@ planner:
   kappa_margin: 0.05      # search curvature = (1 - margin) kappa_max
   max_heading_error: 0.1  # [rad] end segments vs the requested headings
   fallback: true          # return a validated fallback when the smoothed path fails
+  repair_margin: 0.55     # [m] graze repair: stretches closer than this searched again (0: off)
+  repair_window: 12.0     # [m] from this far before to this far after a graze
   search:
     time_budget: 1.5      # [s]
     max_expansions: 500000

@@ -188,7 +188,8 @@ struct HybridAStar::Impl {
   int bins_x, bins_y;
   double origin_x, origin_y;
   ClearanceCost ccost;
-  bool charge = true;         // the clearance cost is charged in the current search
+  bool charge = true;  // the clearance cost is charged in the current search
+  double cost_limit = std::numeric_limits<double>::infinity();  // [m] see search()
   Point2 zone_a{}, zone_b{};  // start and goal positions of the current search (no charge)
   double goal_cos = 1.0, goal_sin = 0.0;  // of the current search's goal heading
 
@@ -821,6 +822,7 @@ struct HybridAStar::Impl {
         for (int k = 0; k < std::min(ns, 3); ++k) {
           if (shots[k].length() > 1.5 * shots[0].length() + 2.0) break;
           if (cur.g + shots[k].length() >= best.cost) continue;
+          if (cur.g + shots[k].length() > cost_limit) continue;
           ++res.dubins_shots;
           if (!chain_free(from, shots[k].segments())) continue;
           const double base_cost = cur.g + shots[k].length();
@@ -874,6 +876,7 @@ struct HybridAStar::Impl {
         }
         const double h = heuristic(nx, ny, nyaw, ec, es, goal);
         if (!std::isfinite(h)) continue;
+        if (g + h > cost_limit) continue;
         const std::int32_t idx = static_cast<std::int32_t>(nodes.size());
         nodes.push_back({nx, ny, nyaw, g, item.node, pr.kappa, pr.length, b, false});
         bins.at(b) = idx;
@@ -914,14 +917,16 @@ void HybridAStar::set_enclosure_model(std::shared_ptr<const CollisionChecker> ch
 
 SearchResult HybridAStar::search(const Pose2D& start, const Pose2D& goal,
                                  std::chrono::steady_clock::time_point deadline,
-                                 const CancelFn& cancel, bool clearance_cost) {
+                                 const CancelFn& cancel, bool clearance_cost, double cost_limit) {
   struct Restore {
     Impl* impl;
     ~Restore() {
       impl->charge = true;
       impl->heur->set_clearance_charged(true);
+      impl->cost_limit = std::numeric_limits<double>::infinity();
     }
   } restore{impl_.get()};
+  impl_->cost_limit = cost_limit;
   impl_->charge = clearance_cost;
   impl_->heur->set_clearance_charged(clearance_cost);
   return impl_->run(start, goal, deadline, cancel);

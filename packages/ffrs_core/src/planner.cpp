@@ -361,17 +361,23 @@ int Planner::repair_grazes(const Pose2D& start, std::vector<ArcSegment>* segs,
       grazes.push_back({s, s});
   }
   int repaired = 0;
+  // The first and last segments stay (the straight lead-in and lead-out where they fit): they
+  // hold the requested headings at the ends of the sampled path.
+  const double first = segs->front().length, last = segs->back().length;
   // From the last stretch back, so that the arc lengths of the ones before stay valid.
   for (auto it = grazes.rbegin(); it != grazes.rend(); ++it) {
     const double len = total_length(*segs);
+    const double lo = first, hi = len - last;
+    if (hi - lo < 1.0) break;
     // Ends: the nearest poses the margin leaves free, at most a window farther out.
-    double a = std::max(0.0, it->first - window), b = std::min(len, it->second + window);
-    while (a > 0.0 && a > it->first - 2.0 * window &&
+    double a = std::clamp(it->first - window, lo, hi), b = std::clamp(it->second + window, lo, hi);
+    while (a > lo && a > it->first - 2.0 * window &&
            !repair_checker_->pose_free(chain_pose(start, *segs, a)))
-      a = std::max(0.0, a - 1.0);
-    while (b < len && b < it->second + 2.0 * window &&
+      a = std::max(lo, a - 1.0);
+    while (b < hi && b < it->second + 2.0 * window &&
            !repair_checker_->pose_free(chain_pose(start, *segs, b)))
-      b = std::min(len, b + 1.0);
+      b = std::min(hi, b + 1.0);
+    if (b - a < 1.0) continue;
     const Pose2D pa = chain_pose(start, *segs, a), pb = chain_pose(start, *segs, b);
     if (!repair_checker_->pose_free(pa) || !repair_checker_->pose_free(pb)) continue;
     const auto now = clock::now();
@@ -382,9 +388,13 @@ int Planner::repair_grazes(const Pose2D& start, std::vector<ArcSegment>* segs,
         now + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(
                   std::clamp(params_.repair_time * spent, std::min(0.005, params_.repair_time_max),
                              params_.repair_time_max))));
-    const SearchResult rs = repair_search_->search(pa, pb, dl, cancel, true);
+    // Without the clearance cost (the margin keeps the distance), so that the cost limit is a
+    // limit on length: a stretch whose only wide way is a long detour fails fast.
+    const double allowed = (b - a) * (1.0 + params_.repair_extra) + 1.0;
+    const SearchResult rs = repair_search_->search(
+        pa, pb, dl, cancel, false, 1.0824 * allowed + 2.0 * map_->grid.resolution());
     if (rs.status != SearchStatus::kOk) continue;
-    if (rs.length > (b - a) * (1.0 + params_.repair_extra) + 1.0) continue;
+    if (rs.length > allowed) continue;
     std::vector<ArcSegment> out = chain_part(*segs, 0.0, a);
     out.insert(out.end(), rs.segments.begin(), rs.segments.end());
     const std::vector<ArcSegment> rest = chain_part(*segs, b, len);

@@ -337,5 +337,26 @@ TEST(GrazeRepair, KeepsThePathWhereOnlyATightPassageLeads) {
   }
 }
 
+TEST(GrazeRepair, TheSearchsCostLimitDropsWhatCannotComeWithinIt) {
+  // The repair's search bound: with a limit above the path's cost the same path comes; with one
+  // below the obstacle-free distance nothing does, and fewer states are expanded.
+  auto ctx = test::make_context(road_with_block(0));
+  auto checker = std::make_shared<CollisionChecker>(ctx, Footprint{}, 0.15);
+  SearchParams sp;
+  HybridAStar search(ctx, checker, sp, 0.19, 0.1, std::make_shared<ObstacleHeuristic>(ctx, 0.8));
+  const Pose2D s{20, 12.5, 0}, g{100, 12.5, 0};
+  const auto far = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  const SearchResult free = search.search(s, g, far, {}, false);
+  ASSERT_EQ(free.status, SearchStatus::kOk) << free.reason;
+  const SearchResult loose = search.search(s, g, far, {}, false, free.length * 1.2);
+  ASSERT_EQ(loose.status, SearchStatus::kOk) << loose.reason;
+  EXPECT_DOUBLE_EQ(loose.length, free.length);
+  const SearchResult tight = search.search(s, g, far, {}, false, 75.0);  // < 80 m apart
+  EXPECT_EQ(tight.status, SearchStatus::kNoPath);
+  EXPECT_LT(tight.expansions, free.expansions);
+  // The limit holds for one search only.
+  EXPECT_EQ(search.search(s, g, far, {}, false).status, SearchStatus::kOk);
+}
+
 }  // namespace
 }  // namespace ffrs

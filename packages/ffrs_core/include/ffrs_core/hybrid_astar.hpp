@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -141,10 +142,14 @@ class HybridAStar {
 
   /// Searches from `start` to the exact `goal`; both must already be collision-free.
   /// `clearance_cost` false: this search ignores the soft clearance cost (length alone, as with
-  /// `clearance` 0), on its primitives, shots, shortcuts and 2-D heuristic.
+  /// `clearance` 0), on its primitives, shots, shortcuts and 2-D heuristic. States and shots
+  /// whose cost plus heuristic exceeds `cost_limit` [m] are dropped: the search ends with
+  /// kNoPath once nothing within it is left (the 2-D heuristic can exceed the true cost by
+  /// about 8 % plus a cell, so a path a little beyond the limit may still come).
   SearchResult search(const Pose2D& start, const Pose2D& goal,
                       std::chrono::steady_clock::time_point deadline, const CancelFn& cancel = {},
-                      bool clearance_cost = true);
+                      bool clearance_cost = true,
+                      double cost_limit = std::numeric_limits<double>::infinity());
 
   /// [m] Cost of a segment chain from `from` under this search's cost: its length plus the
   /// clearance cost (clearance_cost.hpp, 0 within clearance_end_zone of `zone_a` and `zone_b`,

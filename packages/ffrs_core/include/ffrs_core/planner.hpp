@@ -72,7 +72,8 @@ struct PlannerParams {
   /// Graze repair of the normal search's path: where the footprint grown by `repair_margin`
   /// [m] meets an obstacle (more than `repair_end_zone` [m] of path from either end, where the
   /// query's own poses may stand close to one), the stretch from `repair_window` [m] before to
-  /// `repair_window` after it is searched again with that margin (the clearance cost on), and
+  /// `repair_window` after it is searched again with that margin (without the clearance cost:
+  /// the margin keeps the distance, and the length bounds the search), and
   /// the new piece replaces it when it is at most `repair_extra` (a fraction) plus 1 m longer.
   /// Each repair search may run for `repair_time` times the time the request took so far, at
   /// least 5 ms and at most `repair_time_max` [s], within the normal search's share of the

@@ -1,5 +1,5 @@
 # Benchmark profile: the water-shooting robot with a light desired-band clearance cost (weight
-# 0.5 instead of 3) and a tight band below 0.5 m (weight 10): on public-congested the length of
+# 0.5; the figures were measured at the default of then, 3, before the graze repair) and a tight band below 0.5 m (weight 10): on public-congested the length of
 # the search without the cost, at more paths under 0.5 m and far more under the desired 1.0 m
 # than the defaults. Figures in docs/benchmarks.md:
 #   ffrs_bench --problem ../shared/bench/public-congested/problem.yaml --profile config/bench/light_band.yaml --out out/light-band

@@ -1,5 +1,5 @@
 # Benchmark profile for congested sites: the water-shooting robot with a lighter clearance cost
-# (weight 1 instead of 3) and the comparison with a search without the cost
+# (weight 1; the figures were measured at the default of then, 3, before the graze repair) and the comparison with a search without the cost
 # (planner.clearance_compare) after searches that expanded at least 40 states per metre of their
 # path's cost: shorter paths at the price of some time and clearance. Figures in
 # docs/benchmarks.md:

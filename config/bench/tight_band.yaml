@@ -1,5 +1,5 @@
 # Benchmark profile for congested sites: the water-shooting robot with a lighter desired-band
-# clearance cost (weight 1 instead of 3) and a tight band below 0.6 m (weight 10), which charges
+# clearance cost (weight 1; the figures were measured at the default of then, 3, before the graze repair) and a tight band below 0.6 m (weight 10), which charges
 # the grazes that a path's minimum clearance counts rather than every metre short of 1.5 m:
 # shorter paths on congested sites with the same share under 0.5 m and the defaults' time.
 # Figures in docs/benchmarks.md:

@@ -361,46 +361,58 @@ int Planner::repair_grazes(const Pose2D& start, std::vector<ArcSegment>* segs,
       grazes.push_back({s, s});
   }
   int repaired = 0;
-  // The first and last segments stay (the straight lead-in and lead-out where they fit): they
-  // hold the requested headings at the ends of the sampled path.
-  const double first = segs->front().length, last = segs->back().length;
+  // The first and last 0.5 m stay where a repair can do without them (the straight lead-in and
+  // lead-out where they fit, else the start of the first and the end of the last segment): they
+  // hold the requested headings at the ends of the sampled path. A repair that fails without
+  // them is tried once more to the exact end.
+  const double keep = std::max(0.5, params_.lead_length);
+  const double first = std::min(segs->front().length, keep);
+  const double last = std::min(segs->back().length, keep);
   // From the last stretch back, so that the arc lengths of the ones before stay valid.
   for (auto it = grazes.rbegin(); it != grazes.rend(); ++it) {
     const double len = total_length(*segs);
-    const double lo = first, hi = len - last;
-    if (hi - lo < 1.0) break;
-    // Ends: the nearest poses the margin leaves free, at most a window farther out.
-    double a = std::clamp(it->first - window, lo, hi), b = std::clamp(it->second + window, lo, hi);
-    while (a > lo && a > it->first - 2.0 * window &&
-           !repair_checker_->pose_free(chain_pose(start, *segs, a)))
-      a = std::max(lo, a - 1.0);
-    while (b < hi && b < it->second + 2.0 * window &&
-           !repair_checker_->pose_free(chain_pose(start, *segs, b)))
-      b = std::min(hi, b + 1.0);
-    if (b - a < 1.0) continue;
-    const Pose2D pa = chain_pose(start, *segs, a), pb = chain_pose(start, *segs, b);
-    if (!repair_checker_->pose_free(pa) || !repair_checker_->pose_free(pb)) continue;
-    const auto now = clock::now();
-    if (now >= deadline) break;
-    const double spent = std::chrono::duration<double>(now - t0).count();
-    const auto dl = std::min(
-        deadline,
-        now + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(
-                  std::clamp(params_.repair_time * spent, std::min(0.005, params_.repair_time_max),
-                             params_.repair_time_max))));
-    // Without the clearance cost (the margin keeps the distance), so that the cost limit is a
-    // limit on length: a stretch whose only wide way is a long detour fails fast.
-    const double allowed = (b - a) * (1.0 + params_.repair_extra) + 1.0;
-    const SearchResult rs = repair_search_->search(
-        pa, pb, dl, cancel, false, 1.0824 * allowed + 2.0 * map_->grid.resolution());
-    if (rs.status != SearchStatus::kOk) continue;
-    if (rs.length > allowed) continue;
-    std::vector<ArcSegment> out = chain_part(*segs, 0.0, a);
-    out.insert(out.end(), rs.segments.begin(), rs.segments.end());
-    const std::vector<ArcSegment> rest = chain_part(*segs, b, len);
-    out.insert(out.end(), rest.begin(), rest.end());
-    *segs = std::move(out);
-    ++repaired;
+    // Repairs [a, b] within [lo, hi]; false when none fits or is short enough.
+    auto attempt = [&](double lo, double hi) {
+      if (hi - lo < 1.0) return false;
+      // Ends: the nearest poses the margin leaves free, at most a window farther out.
+      double a = std::clamp(it->first - window, lo, hi);
+      double b = std::clamp(it->second + window, lo, hi);
+      while (a > lo && a > it->first - 2.0 * window &&
+             !repair_checker_->pose_free(chain_pose(start, *segs, a)))
+        a = std::max(lo, a - 1.0);
+      while (b < hi && b < it->second + 2.0 * window &&
+             !repair_checker_->pose_free(chain_pose(start, *segs, b)))
+        b = std::min(hi, b + 1.0);
+      if (b - a < 1.0) return false;
+      const Pose2D pa = chain_pose(start, *segs, a), pb = chain_pose(start, *segs, b);
+      if (!repair_checker_->pose_free(pa) || !repair_checker_->pose_free(pb)) return false;
+      const auto now = clock::now();
+      if (now >= deadline) return false;
+      const double spent = std::chrono::duration<double>(now - t0).count();
+      const double budget =
+          std::clamp(params_.repair_time * spent, std::min(0.005, params_.repair_time_max),
+                     params_.repair_time_max);
+      const auto dl = std::min(deadline, now + std::chrono::duration_cast<clock::duration>(
+                                                   std::chrono::duration<double>(budget)));
+      // Without the clearance cost (the margin keeps the distance), so that the cost limit is
+      // a limit on length (with the 2-D heuristic's excess of up to 8 % and a cell): a stretch
+      // whose only wide way is a long detour fails fast.
+      const double allowed = (b - a) * (1.0 + params_.repair_extra) + 1.0;
+      const SearchResult rs = repair_search_->search(
+          pa, pb, dl, cancel, false, 1.0824 * allowed + 2.0 * map_->grid.resolution());
+      if (rs.status != SearchStatus::kOk || rs.length > allowed) return false;
+      std::vector<ArcSegment> out = chain_part(*segs, 0.0, a);
+      out.insert(out.end(), rs.segments.begin(), rs.segments.end());
+      const std::vector<ArcSegment> rest = chain_part(*segs, b, len);
+      out.insert(out.end(), rest.begin(), rest.end());
+      *segs = std::move(out);
+      return true;
+    };
+    const bool at_start = it->first - window <= first, at_end = it->second + window >= len - last;
+    if (attempt(first, len - last) ||
+        ((at_start || at_end) && attempt(at_start ? 0.0 : first, at_end ? len : len - last)))
+      ++repaired;
+    if (clock::now() >= deadline) break;
   }
   return repaired;
 }

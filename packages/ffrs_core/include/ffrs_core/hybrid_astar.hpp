@@ -144,8 +144,9 @@ class HybridAStar {
   /// `clearance_cost` false: this search ignores the soft clearance cost (length alone, as with
   /// `clearance` 0), on its primitives, shots, shortcuts and 2-D heuristic. States and shots
   /// whose cost plus heuristic exceeds `cost_limit` [m] are dropped: the search ends with
-  /// kNoPath once nothing within it is left (the 2-D heuristic can exceed the true cost by
-  /// about 8 % plus a cell, so a path a little beyond the limit may still come).
+  /// kNoPath once nothing within it is left, and no path it returns costs more. The 2-D
+  /// heuristic can exceed the remaining cost (its grid distance by up to about 8 % plus a
+  /// cell), so a path just within the limit can be dropped: callers allow for that.
   SearchResult search(const Pose2D& start, const Pose2D& goal,
                       std::chrono::steady_clock::time_point deadline, const CancelFn& cancel = {},
                       bool clearance_cost = true,

@@ -828,7 +828,7 @@ struct HybridAStar::Impl {
           const double base_cost = cur.g + shots[k].length();
           const double cost =
               base_cost + chain_penalty(from, shots[k].segments(), best.cost - base_cost);
-          if (cost < best.cost) {
+          if (cost < best.cost && cost <= cost_limit) {
             if (best.node < 0)
               best_by = res.expansions +
                         std::max(res.expansions, static_cast<std::size_t>(p.shot_patience));
